@@ -197,9 +197,18 @@ void Estimator::predict(const Vec3& gyro, const Vec3& accel, double dt) {
   }
   // keep the bias variances bounded (they are only weakly observable at hover)
   for (int i = 0; i < 3; ++i) {
-    P_(kBg + i, kBg + i) = std::min(P_(kBg + i, kBg + i), std::pow(2.0 * kDegToRad, 2));
-    P_(kBa + i, kBa + i) = std::min(P_(kBa + i, kBa + i), 0.5 * 0.5);
+    bound_variance(kBg + i, std::pow(2.0 * kDegToRad, 2));
+    bound_variance(kBa + i, 0.5 * 0.5);
   }
+}
+
+void Estimator::bound_variance(int i, double max_var) {
+  const double var = P_(i, i);
+  if (!(var > max_var)) return;
+  // P' = S P S with S = I except S_ii = sqrt(max / var): still a covariance
+  const double scale = std::sqrt(max_var / var);
+  P_.row(i) *= scale;
+  P_.col(i) *= scale;
 }
 
 // ---- fusion ----
@@ -334,6 +343,7 @@ void Estimator::init_origin(const GpsInput& gps) {
   buffer_head_ = -1;
   gps_aiding_ = true;
   last_gps_fused_us_ = gps.t_us;
+  last_gps_vel_accepted_us_ = last_gps_pos_accepted_us_ = gps.t_us;
 }
 
 void Estimator::on_gps(const GpsInput& gps) {
@@ -376,29 +386,100 @@ void Estimator::on_gps(const GpsInput& gps) {
     }
     gps_aiding_ = true;
     last_gps_fused_us_ = gps.t_us;
+    last_gps_vel_accepted_us_ = last_gps_pos_accepted_us_ = gps.t_us;
     return;
   }
 
   bool fused = false;
+  // the inertial solution has drifted away from a healthy GPS: start again from it
+  const std::uint64_t accepted_us = std::min(last_gps_vel_accepted_us_, last_gps_pos_accepted_us_);
+  if (accepted_us != 0 && gps.t_us > accepted_us &&
+      us_to_s(static_cast<std::int64_t>(gps.t_us - accepted_us)) > params_.gps_reset_timeout_s) {
+    reset_to_gps(gps, p_meas, t_meas);
+    return;
+  }
   const double pos_var_h = std::pow(std::max(gps.eph_m, params_.gps_pos_noise_m), 2);
   const double pos_var_v = std::pow(std::max(gps.epv_m, 1.5 * params_.gps_pos_noise_m), 2);
   const double vel_var = params_.gps_vel_noise_m_s * params_.gps_vel_noise_m_s;
-  for (int i = 0; i < 3; ++i) {
-    Row h = Row::Zero();
-    h(kV + i) = 1.0;
-    fused |= fuse(h, gps.v_ned_m_s(i) - state_at(t_meas).v(i), vel_var, params_.gps_vel_gate);
-  }
+  // each vector is gated as a whole (EKF2's test ratios): one axis outside its
+  // gate rejects the others too, so a jump on one axis cannot hide behind a
+  // quiet one
+  const PastState at_meas = state_at(t_meas);
+  auto gate_all = [&](int first, int n, const Vec3& innovation, const Vec3& var, double gate) {
+    for (int i = 0; i < n; ++i) {
+      const double s_i = P_(first + i, first + i) + var(i);
+      if (!(innovation(i) * innovation(i) <= gate * gate * s_i)) {
+        ++counters_.rejected;
+        return false;
+      }
+    }
+    return true;
+  };
+  const Vec3 vel_innovation = gps.v_ned_m_s - at_meas.v;
+  const Vec3 pos_innovation = p_meas - at_meas.p;
   const int axes = params_.height_from_gps ? 3 : 2;
-  for (int i = 0; i < axes; ++i) {
-    Row h = Row::Zero();
-    h(kP + i) = 1.0;
-    fused |= fuse(h, p_meas(i) - state_at(t_meas).p(i), i < 2 ? pos_var_h : pos_var_v, params_.gps_pos_gate);
+  const bool vel_fused =
+      gate_all(kV, 3, vel_innovation, Vec3::Constant(vel_var), params_.gps_vel_gate);
+  const bool pos_fused =
+      gate_all(kP, axes, pos_innovation, Vec3(pos_var_h, pos_var_h, pos_var_v), params_.gps_pos_gate);
+  constexpr double kGated = 1e6;  // already gated above
+  if (vel_fused) {
+    for (int i = 0; i < 3; ++i) {
+      Row h = Row::Zero();
+      h(kV + i) = 1.0;
+      fuse(h, gps.v_ned_m_s(i) - state_at(t_meas).v(i), vel_var, kGated);
+    }
   }
+  if (pos_fused) {
+    for (int i = 0; i < axes; ++i) {
+      Row h = Row::Zero();
+      h(kP + i) = 1.0;
+      fuse(h, p_meas(i) - state_at(t_meas).p(i), i < 2 ? pos_var_h : pos_var_v, kGated);
+    }
+  }
+  if (vel_fused) last_gps_vel_accepted_us_ = gps.t_us;
+  if (pos_fused) last_gps_pos_accepted_us_ = gps.t_us;
+  fused = vel_fused || pos_fused;
   if (fused) {
     ++counters_.gps_fused;
     last_gps_fused_us_ = gps.t_us;
     fake_position_ = p_;
   }
+}
+
+void Estimator::reset_to_gps(const GpsInput& gps, const Vec3& p_meas, std::uint64_t t_meas) {
+  ++counters_.gps_resets;
+  const PastState s = state_at(t_meas);
+  const Vec3 dv = gps.v_ned_m_s - s.v;
+  const int axes = params_.height_from_gps ? 3 : 2;
+  for (int i = 0; i < 3; ++i) {
+    v_(i) += dv(i);
+    correction_v_(i) += dv(i);
+    if (i < axes) {
+      const double dp = p_meas(i) - s.p(i);
+      p_(i) += dp;
+      correction_p_(i) += dp;
+    }
+  }
+  // velocity and position from the GPS, uncorrelated with the rest; tilt and
+  // biases reopened so the next fusions can correct what led here
+  auto reset_block = [&](int first, int n, double var) {
+    for (int i = first; i < first + n; ++i) {
+      P_.row(i).setZero();
+      P_.col(i).setZero();
+      P_(i, i) = var;
+    }
+  };
+  reset_block(kV, 3, std::pow(std::max(params_.gps_vel_noise_m_s, 0.3), 2));
+  reset_block(kP, axes, std::pow(std::max(gps.eph_m, params_.gps_pos_noise_m), 2));
+  for (int i = 0; i < 2; ++i) P_(kTh + i, kTh + i) = std::max(P_(kTh + i, kTh + i), std::pow(5.0 * kDegToRad, 2));
+  for (int i = 0; i < 3; ++i) {
+    P_(kBg + i, kBg + i) = std::max(P_(kBg + i, kBg + i), std::pow(1.0 * kDegToRad, 2));
+    P_(kBa + i, kBa + i) = std::max(P_(kBa + i, kBa + i), 0.1 * 0.1);
+  }
+  last_gps_fused_us_ = gps.t_us;
+  last_gps_vel_accepted_us_ = last_gps_pos_accepted_us_ = gps.t_us;
+  fake_position_ = p_;
 }
 
 void Estimator::on_range(const RangeInput& range) {

@@ -19,6 +19,11 @@
 //   EKF2_RNG_A_HMAX (EKF2_RNG_CTRL = 1);
 //   and, while no GPS aids the filter, a fake zero horizontal position (as
 //   EKF2 does) to keep the velocity bounded.
+// When a healthy GPS is rejected for gps_reset_timeout_s, velocity and
+// horizontal position are reset to it (counted in Counters::gps_resets).
+// The bias variances are bounded by scaling their rows and columns, which
+// keeps the covariance positive semi-definite (clipping a diagonal entry
+// alone does not).
 // Alignment: the first EKF2 alignment period averages accel and mag at rest
 // for roll, pitch and yaw. Local origin: the first GPS fix that passes the
 // quality checks (fix 3D, eph, epv, satellites, held EKF2_REQ_GPS_H).
@@ -42,8 +47,8 @@ namespace hilsim::autopilot {
 struct EstimatorParams {
   double gyro_noise_rad_s = 0.015;         // EKF2_GYR_NOISE
   double accel_noise_m_s2 = 0.35;          // EKF2_ACC_NOISE
-  double gyro_bias_noise_rad_s2 = 1e-4;    // EKF2_GYR_B_NOISE: random walk, rad/s per sqrt(s)
-  double accel_bias_noise_m_s3 = 0.006;    // EKF2_ACC_B_NOISE: random walk, m/s^2 per sqrt(s)
+  double gyro_bias_noise_rad_s2 = 1e-3;    // EKF2_GYR_B_NOISE: random walk, rad/s per sqrt(s)
+  double accel_bias_noise_m_s3 = 3e-3;     // EKF2_ACC_B_NOISE: random walk, m/s^2 per sqrt(s)
   double gps_pos_noise_m = 0.5;            // EKF2_GPS_P_NOISE (floor under eph)
   double gps_vel_noise_m_s = 0.1;          // EKF2_GPS_V_NOISE
   double baro_noise_m = 0.5;               // EKF2_BARO_NOISE
@@ -63,6 +68,12 @@ struct EstimatorParams {
   bool range_aid = true;                   // EKF2_RNG_CTRL = 1
   double range_aid_max_height_m = 5.0;     // EKF2_RNG_A_HMAX
   double no_aid_timeout_s = 5.0;           // EKF2_NOAID_TOUT
+  // GPS velocity or position fusion failing (its innovations outside their
+  // gate) this long while the GPS itself is healthy: the inertial solution
+  // is what is wrong, so velocity and position are reset to the GPS and the
+  // tilt and bias uncertainties reopened (EKF2 does the same after its own
+  // timeout); must be below no_aid_timeout_s so the position stays valid
+  double gps_reset_timeout_s = 1.5;        // EKF2_GPS_RST_T
   double align_time_s = 0.5;               // averaging at rest before the first estimate
 };
 
@@ -125,6 +136,7 @@ class Estimator {
   struct Counters {
     std::uint64_t imu = 0, mag_fused = 0, baro_fused = 0, gps_fused = 0, range_fused = 0;
     std::uint64_t rejected = 0;  // innovations outside their gate
+    std::uint64_t gps_resets = 0;  // velocity and position reset to the GPS after its fusion kept failing
   };
   const Counters& counters() const { return counters_; }
 
@@ -147,6 +159,9 @@ class Estimator {
   PastState state_at(std::uint64_t t_us) const;
   void init_origin(const GpsInput& gps);
   void fuse_fake_position();
+  void reset_to_gps(const GpsInput& gps, const Vec3& p_meas_ned_m, std::uint64_t t_meas_us);
+  // bounds the variance of state i at max_var, scaling its row and column
+  void bound_variance(int i, double max_var);
 
   EstimatorParams params_;
   double decimal_year_;
@@ -179,6 +194,8 @@ class Estimator {
   // timing
   std::uint64_t last_imu_us_ = 0;
   std::uint64_t last_gps_fused_us_ = 0;
+  // last GPS samples whose velocity / horizontal position innovations passed their gates
+  std::uint64_t last_gps_vel_accepted_us_ = 0, last_gps_pos_accepted_us_ = 0;
   std::uint64_t last_fake_us_ = 0;
   std::uint64_t gps_good_since_us_ = 0;
   bool gps_good_ = false;

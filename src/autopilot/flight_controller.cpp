@@ -385,8 +385,8 @@ void FlightController::Impl::declare_parameters() {
   // estimator
   real("EKF2_GYR_NOISE", 0.015, 0.0001, 0.1, "gyro noise (rad/s)");
   real("EKF2_ACC_NOISE", 0.35, 0.01, 1.0, "accelerometer noise (m/s^2)");
-  real("EKF2_GYR_B_NOISE", 1e-4, 0.0, 0.01, "gyro bias random walk (rad/s per sqrt(s))");
-  real("EKF2_ACC_B_NOISE", 0.006, 0.0, 0.1, "accel bias random walk (m/s^2 per sqrt(s))");
+  real("EKF2_GYR_B_NOISE", 1e-3, 0.0, 0.01, "gyro bias random walk (rad/s per sqrt(s))");
+  real("EKF2_ACC_B_NOISE", 3e-3, 0.0, 0.1, "accel bias random walk (m/s^2 per sqrt(s))");
   real("EKF2_GPS_P_NOISE", 0.5, 0.01, 10.0, "GPS position noise floor (m)");
   real("EKF2_GPS_V_NOISE", 0.1, 0.01, 5.0, "GPS velocity noise (m/s)");
   real("EKF2_BARO_NOISE", 0.5, 0.01, 15.0, "barometric height noise (m)");
@@ -406,6 +406,7 @@ void FlightController::Impl::declare_parameters() {
   integer("EKF2_RNG_CTRL", 1, 0, 1, "rangefinder height aiding: 0 off, 1 conditional");
   real("EKF2_RNG_A_HMAX", 5.0, 1.0, 10.0, "max height for rangefinder aiding (m)");
   real("EKF2_NOAID_TOUT", 5.0, 0.5, 10.0, "position invalid after this long without GPS (s)");
+  real("EKF2_GPS_RST_T", 1.5, 0.2, 5.0, "reset velocity and position to the GPS after its fusion failed this long (s)");
 }
 
 void FlightController::Impl::apply_parameters() {
@@ -519,6 +520,7 @@ void FlightController::Impl::apply_parameters() {
   ep.range_aid = params.get("EKF2_RNG_CTRL") == 1.0f;
   ep.range_aid_max_height_m = g("EKF2_RNG_A_HMAX");
   ep.no_aid_timeout_s = g("EKF2_NOAID_TOUT");
+  ep.gps_reset_timeout_s = g("EKF2_GPS_RST_T");
   estimator.set_params(ep);
 
   if (!s.use_hover_estimator) hover_thrust = s.hover_thrust;
@@ -1474,6 +1476,7 @@ void FlightController::on_manual(const ManualInput& manual) {
   m.manual_valid = true;
 }
 
+const Estimator& FlightController::estimator() const { return impl_->estimator; }
 const Status& FlightController::status() const { return impl_->status; }
 
 std::vector<Event> FlightController::take_events() {

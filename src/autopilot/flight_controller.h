@@ -33,6 +33,8 @@
 
 namespace hilsim::autopilot {
 
+class Estimator;
+
 // sensor inputs, as the HIL link delivers them (HIL_SENSOR / HIL_GPS / DISTANCE_SENSOR)
 struct ImuInput {
   std::uint64_t t_us = 0;
@@ -210,6 +212,8 @@ class FlightController {
   void on_manual(const ManualInput& manual);
 
   const Status& status() const;
+  // the state estimator (diagnostics and tests)
+  const Estimator& estimator() const;
   // events since the last call (moves them out)
   std::vector<Event> take_events();
   // the parameters (name -> value) the services expose; set() validates and applies

@@ -1,9 +1,13 @@
 #include "sim/ground_contact.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "math/rotation.h"
 
 namespace hilsim::sim {
 namespace {
@@ -81,6 +85,36 @@ GroundContactResult GroundContact::evaluate(const RigidBodyState& x, const Mat3&
     out.torque_body_n_m = R.transpose() * Vec3(tn, te, td);
   }
   return out;
+}
+
+double GroundContact::resting_damping_rate_s(double mass_kg, const Mat3& inertia, double gravity_m_s2) const {
+  const GroundContactParams& c = params_;
+  // the points the body rests on: the lowest ones (within 1 cm), sharing the weight
+  int resting = 0;
+  for (const Vec3& r : c.points_body_m) resting += r.z() >= clearance_m_ - 0.01 ? 1 : 0;
+  if (resting == 0 || !(mass_kg > 0.0)) return 0.0;
+  const double f_normal = mass_kg * gravity_m_s2 / resting;
+  const double k_t = c.friction_coefficient * f_normal / c.slip_velocity_m_s + c.viscous_friction_n_s_m;
+  // D = sum J' C J over the resting points, J: (v, omega) -> point velocity v + omega x r
+  Eigen::Matrix<double, 6, 6> d = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const Vec3& r : c.points_body_m) {
+    if (r.z() < clearance_m_ - 0.01) continue;
+    Eigen::Matrix<double, 3, 6> j;
+    j.leftCols<3>() = Mat3::Identity();
+    j.rightCols<3>() = -skew(r);
+    const Vec3 damping(k_t, k_t, c.damping_n_s_m);
+    d += j.transpose() * damping.asDiagonal() * j;
+  }
+  // symmetric scaling by the mass matrix (diag(m, m, m) and the inertia)
+  Eigen::Matrix<double, 6, 6> m_inv_sqrt = Eigen::Matrix<double, 6, 6>::Zero();
+  m_inv_sqrt.topLeftCorner<3, 3>() = Mat3::Identity() / std::sqrt(mass_kg);
+  const Eigen::SelfAdjointEigenSolver<Mat3> inertia_eig(inertia);
+  m_inv_sqrt.bottomRightCorner<3, 3>() =
+      inertia_eig.eigenvectors() * inertia_eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+      inertia_eig.eigenvectors().transpose();
+  const Eigen::Matrix<double, 6, 6> a = m_inv_sqrt * d * m_inv_sqrt;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(0.5 * (a + a.transpose()));
+  return eig.eigenvalues().maxCoeff();
 }
 
 ExternalWrench contact_reaction_wrench(const ContactReport& contact, const RigidBodyState& x,

@@ -9,7 +9,8 @@
 //   friction F_t = -(mu F_n / max(|v_t|, v_slip) + c_t) v_t
 // Coulomb friction is regularised below v_slip so it is a smooth damper at
 // rest: a vehicle standing on flat ground feels no tangential force and does
-// not creep. Forces act at the points, so they also give torques.
+// not creep; a steady side force F (wind) makes it creep at about
+// F v_slip / (mu m g), a few millimetres per second. Forces act at the points, so they also give torques.
 //
 // contact_reaction_wrench(): turns a contact reported by the synthetic world
 // (hit normal + normal impulse over an interval, paper §5.1) into a
@@ -56,6 +57,20 @@ class GroundContact {
 
   // height of the lowest point below the body origin with the body level (>= 0)
   double clearance_m() const { return clearance_m_; }
+  // largest distance of a contact point from the centre of mass
+  double reach_m() const { return reach_m_; }
+  // the could-touch test evaluate() starts with: false means no force at this height
+  bool may_touch(double p_down_m, double ground_z_ned_m) const { return p_down_m + reach_m_ >= ground_z_ned_m; }
+
+  // The fastest decay rate (1/s) of the contact's damping for a body of this
+  // mass and inertia resting level on its lowest points: the largest
+  // eigenvalue of M^-1/2 D M^-1/2, with D the linearised damping (normal
+  // damping, Coulomb friction below the slip speed, viscous friction) seen by
+  // (v, omega). An explicit integrator needs h * rate below its stability
+  // limit (RK4: 2.78, Euler: 2), or the resting body falls into a numerical
+  // limit cycle: the attitude stays put while the angular rate, and so a
+  // simulated gyro, reads a steady false rotation.
+  double resting_damping_rate_s(double mass_kg, const Mat3& inertia_body_kg_m2, double gravity_m_s2) const;
 
  private:
   GroundContactParams params_;

@@ -66,6 +66,10 @@ Multirotor::Multirotor(MultirotorParams params)
         c.position_body_m.cross(c.axis_body) - static_cast<double>(r.spin) * m.moment_coefficient_m * c.axis_body;
     all_axes_up_ = all_axes_up_ && c.axis_body == Vec3(0, 0, -1);
   }
+  contact_rate_s_ = params_.ground_contact.points_body_m.empty()
+                        ? 0.0
+                        : contact_.resting_damping_rate_s(params_.body.mass_kg, params_.body.inertia_body_kg_m2,
+                                                          kStandardGravity);
   reset(RigidBodyState{});
 }
 
@@ -181,36 +185,55 @@ void Multirotor::step(const ActuatorInput& input, const EnvironmentSample& env, 
   }
   const MotorParams& m = params_.motor;
 
-  // exact motor-lag decay over half a step, recomputed only when dt changes
+  // exact motor-lag decay over half a step (and half a contact sub-step),
+  // recomputed only when dt changes
   if (dt_s != lag_dt_s_) {
     lag_dt_s_ = dt_s;
+    contact_substeps_ = std::clamp(static_cast<int>(std::ceil(dt_s * contact_rate_s_ / 1.5)), 1, 64);
+    const double sub = dt_s / contact_substeps_;
     decay_up_half_ = std::exp(-0.5 * dt_s / m.time_constant_up_s);
     decay_down_half_ = std::exp(-0.5 * dt_s / m.time_constant_down_s);
+    decay_up_sub_half_ = std::exp(-0.5 * sub / m.time_constant_up_s);
+    decay_down_sub_half_ = std::exp(-0.5 * sub / m.time_constant_down_s);
   }
 
   // battery scales the speed commands by V / V_nominal
   const BatteryParams& b = params_.battery;
   const double speed_scale = b.enabled ? state_.battery_voltage_v / b.voltage_nominal_v : 1.0;
-
-  // rotor speeds at the start, middle and end of the step
-  std::array<double, MultirotorParams::kMaxRotors> omega_mid{};
-  std::array<double, MultirotorParams::kMaxRotors> omega_end{};
+  std::array<double, MultirotorParams::kMaxRotors> omega_cmd{};
   for (int i = 0; i < rotor_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double cmd = speed_scale * commanded_omega_rad_s(input.controls[k], input.armed);
-    const double w0 = state_.rotor_omega_rad_s[k];
-    const double e = cmd > w0 ? decay_up_half_ : decay_down_half_;
-    omega_mid[k] = cmd + (w0 - cmd) * e;
-    omega_end[k] = cmd + (w0 - cmd) * e * e;
+    omega_cmd[k] = speed_scale * commanded_omega_rad_s(input.controls[k], input.armed);
   }
-  const auto& omega_start = state_.rotor_omega_rad_s;
   const Vec3 v_start_ned_m_s = state_.body.v_ned_m_s;
 
-  state_.body = body_.step(state_.body, dt_s, params_.integrator, [&](const RigidBodyState& x, StagePoint at) {
-    const auto& omega = at == StagePoint::kStart ? omega_start : at == StagePoint::kMid ? omega_mid : omega_end;
-    return wrench(x, omega, env, external);
-  });
-  state_.rotor_omega_rad_s = omega_end;
+  // one integrator step of length h, the rotor speeds decaying towards their
+  // commands by `up`/`down` over each half of it
+  auto integrate = [&](double h, double up, double down) {
+    std::array<double, MultirotorParams::kMaxRotors> omega_mid{};
+    std::array<double, MultirotorParams::kMaxRotors> omega_end{};
+    for (int i = 0; i < rotor_count_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double cmd = omega_cmd[k];
+      const double w0 = state_.rotor_omega_rad_s[k];
+      const double e = cmd > w0 ? up : down;
+      omega_mid[k] = cmd + (w0 - cmd) * e;
+      omega_end[k] = cmd + (w0 - cmd) * e * e;
+    }
+    const auto& omega_start = state_.rotor_omega_rad_s;
+    state_.body = body_.step(state_.body, h, params_.integrator, [&](const RigidBodyState& x, StagePoint at) {
+      const auto& omega = at == StagePoint::kStart ? omega_start : at == StagePoint::kMid ? omega_mid : omega_end;
+      return wrench(x, omega, env, external);
+    });
+    state_.rotor_omega_rad_s = omega_end;
+  };
+  if (contact_substeps_ > 1 && contact_.may_touch(state_.body.p_ned_m.z(), env.ground_z_ned_m)) {
+    const double sub = dt_s / contact_substeps_;
+    for (int i = 0; i < contact_substeps_; ++i) integrate(sub, decay_up_sub_half_, decay_down_sub_half_);
+  } else {
+    integrate(dt_s, decay_up_half_, decay_down_half_);
+  }
+  const auto& omega_end = state_.rotor_omega_rad_s;
 
   // battery: charge drawn at the current of the last step, then the new current
   if (b.enabled) {

@@ -27,6 +27,13 @@
 //   aerodynamic drag  -σ (c_lin ⊙ v_air + c_quad ⊙ |v_air| ⊙ v_air) in body axes
 //                     and -σ c_ang ⊙ ω, with v_air = v - wind.
 //   ground contact    GroundContact spring-dampers against env.ground_z_ned_m.
+//                     While a contact point may touch, a step is split into
+//                     n sub-steps with n = ceil(dt * rate / 1.5), rate being
+//                     the contact's fastest damping mode at rest
+//                     (GroundContact::resting_damping_rate_s): stiff feet stay
+//                     inside the integrator's stability region, so a vehicle
+//                     at rest has no numerical rocking that a gyro would see.
+//                     In flight a step is one integrator step.
 //   external wrench   added as given (force NED, torque body).
 // Battery (off by default): open-circuit voltage V_oc = V_full - k Q_used
 // (floored at V_empty), terminal voltage V = V_oc - R I, current
@@ -149,9 +156,17 @@ class Multirotor final : public DynamicsModel {
   std::array<RotorConst, MultirotorParams::kMaxRotors> rotor_{};
   MultirotorState state_;
   KinematicSample sample_;
-  // motor lag decay factors for the last dt, kept so exp() runs only when dt changes
+  // motor lag decay factors for the last dt (and its contact sub-step), kept
+  // so exp() runs only when dt changes
   double lag_dt_s_ = -1.0;
   double decay_up_half_ = 0.0, decay_down_half_ = 0.0;
+  double decay_up_sub_half_ = 0.0, decay_down_sub_half_ = 0.0;
+  double contact_rate_s_ = 0.0;  // fastest resting contact damping mode (1/s)
+  int contact_substeps_ = 1;     // sub-steps per step while a contact may touch
+
+ public:
+  // sub-steps a step of the last dt takes near the ground (1 in flight)
+  int contact_substeps() const { return contact_substeps_; }
 };
 
 }  // namespace hilsim::sim

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <functional>
 
@@ -27,6 +28,7 @@ class SyntheticSensors {
     field_ned_ = sim::WorldMagneticModel::builtin().field_ned_gauss(47.397742, 8.545594, 488.0, 2026.0);
   }
   Vec3 gyro_bias = Vec3::Zero();
+  Vec3 gps_offset_ned_m = Vec3::Zero();  // a jump in the receiver's position
   double gps_delay_s = 0.0;
   int gps_fix = 3;
 
@@ -48,7 +50,7 @@ class SyntheticSensors {
       if (k_ % 25 == 0) {
         // the receiver reports the state of gps_delay_s ago
         const Truth old = trajectory(std::max(t - gps_delay_s, 0.0));
-        const sim::GeodeticPosition g = geodesy_.geodetic_from_ned(old.p + noise(0.05));
+        const sim::GeodeticPosition g = geodesy_.geodetic_from_ned(old.p + gps_offset_ned_m + noise(0.05));
         GpsInput gps;
         gps.t_us = t_us;
         gps.lat_deg = g.lat_deg;
@@ -213,6 +215,51 @@ TEST(EstimatorTest, PastStatesComeFromTheBuffer) {
   est.past_state(est.last_imu_us() - 500000, &p_past, &q_past);
   EXPECT_NEAR(est.p_ned_m().y() - p_past.y(), 0.5, 0.1);
   (void)now;
+}
+
+// A healthy GPS whose every sample is rejected (here a 30 m jump that stays)
+// is not ignored until the position times out: after EKF2_GPS_RST_T the
+// estimate is reset to it and the position stays valid throughout.
+TEST(EstimatorTest, ResetsToAPersistentlyRejectedGps) {
+  Estimator est;
+  SyntheticSensors sensors;
+  auto still = [](double) { return Truth{}; };
+  sensors.run(est, 5.0, still);
+  ASSERT_TRUE(est.position_valid());
+  const Vec3 before = est.p_ned_m();
+  sensors.gps_offset_ned_m = Vec3(30.0, 0.0, 0.0);
+  bool always_valid = true;
+  for (int i = 0; i < 30; ++i) {
+    sensors.run(est, 0.1, still);
+    always_valid = always_valid && est.position_valid();
+  }
+  EXPECT_TRUE(always_valid);
+  EXPECT_EQ(est.counters().gps_resets, 1u);
+  EXPECT_NEAR(est.p_ned_m().x() - before.x(), 30.0, 0.5);
+  // and from then on it fuses again: no further resets while the GPS holds still
+  sensors.run(est, 5.0, still);
+  EXPECT_EQ(est.counters().gps_resets, 1u);
+  EXPECT_TRUE(est.converged());
+}
+
+// The covariance stays a covariance (symmetric, no negative eigenvalue)
+// through hours of bounded bias variances.
+TEST(EstimatorTest, CovarianceStaysPositiveSemidefinite) {
+  Estimator est;
+  SyntheticSensors sensors;
+  sensors.gyro_bias = Vec3(0.01, -0.02, 0.005);
+  sensors.run(est, 120.0, [](double t) {
+    Truth x;
+    x.p = Vec3(3.0 * std::sin(0.2 * t), 0.0, 0.0);
+    x.v = Vec3(0.6 * std::cos(0.2 * t), 0.0, 0.0);
+    x.a = Vec3(-0.12 * std::sin(0.2 * t), 0.0, 0.0);
+    return x;
+  });
+  const Estimator::Cov& p = est.covariance();
+  EXPECT_LT((p - p.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::SelfAdjointEigenSolver<Estimator::Cov> eig(p);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-12);
+  EXPECT_TRUE(est.position_valid());
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ struct FlightHarnessOptions {
   std::uint64_t seed = 7;
   Vec3 wind_mean_ned_m_s = Vec3::Zero();
   bool turbulence = false;
+  double turbulence_wind_speed_20ft_m_s = -1.0;  // negative: the mean wind's speed
   bool rangefinder = false;
   bool gps = true;
   int gps_fix_type = 3;
@@ -60,6 +61,7 @@ class FlightHarness {
     setup.environment.seed = Rng::derive_seed(options.seed, 100);
     setup.environment.wind.mean_ned_m_s = options.wind_mean_ned_m_s;
     setup.environment.wind.turbulence.enabled = options.turbulence;
+    setup.environment.wind.turbulence.wind_speed_20ft_m_s = options.turbulence_wind_speed_20ft_m_s;
     setup.sensors.seed = options.seed;
     setup.sensors.rangefinder.enabled = options.rangefinder;
     setup.sensors.gps.enabled = options.gps;
@@ -99,10 +101,10 @@ class FlightHarness {
     const std::uint64_t t = ns_to_us(s.t_ns);
     if (s.mag_updated()) fc_->on_mag({t, s.mag.field_frd_gauss});
     if (s.baro_updated()) fc_->on_baro({t, s.baro.pressure_hpa, s.baro.temperature_c, s.baro.pressure_altitude_m});
-    if (s.gps_updated) fc_->on_gps(gps_input(s.gps, t));
+    if (s.gps_updated && feed_gps) fc_->on_gps(gps_input(s.gps, t));
     if (s.range_updated) fc_->on_range({t, s.range.distance_m, s.range.valid});
     if (s.imu_updated()) {
-      fc_->on_imu({t, s.imu.accel_frd_m_s2, s.imu.gyro_frd_rad_s});
+      fc_->on_imu({t, s.imu.accel_frd_m_s2, s.imu.gyro_frd_rad_s + gyro_fault_rad_s});
       outputs_ = fc_->update(t);
     }
     for (Event& e : fc_->take_events()) events_.push_back({std::move(e), truth_p(), gps_error(), t_s()});
@@ -131,6 +133,11 @@ class FlightHarness {
     }
     return false;
   }
+  // faults at the autopilot's inputs, settable at any time: a gyro bias step
+  // (added to every gyro sample) and a GPS outage (no GPS samples reach it)
+  Vec3 gyro_fault_rad_s = Vec3::Zero();
+  bool feed_gps = true;
+
   int count_events(Event::Kind kind) const {
     int n = 0;
     for (const RecordedEvent& e : events_) n += e.event.kind == kind;

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "autopilot/estimator.h"
 #include "autopilot/mission_executor.h"
 #include "autopilot/test/flight_harness.h"
 #include "math/rotation.h"
@@ -157,6 +158,95 @@ TEST(FlightTest, SquareMissionWithGpsWander) {
   FlightHarness h(windy(12));
   fly_square_mission(h, false);
 }
+
+// The mission a ground station flew through hilsim when the estimator lost
+// its position 11-17 s after the start (scenarios/x500_px4_sitl.yaml's wind:
+// 1.5 m/s N, 0.5 m/s E, Dryden turbulence at 2 m/s): takeoff to 10 m, three
+// 15 m legs at 10 m, acceptance radius 1 m, land. Several seeds.
+class GcsMissionInTurbulence : public ::testing::TestWithParam<std::tuple<int, double>> {};
+
+TEST_P(GcsMissionInTurbulence, FliesToTheEndWithoutLosingPosition) {
+  FlightHarnessOptions o;
+  o.seed = static_cast<std::uint64_t>(std::get<0>(GetParam()));
+  const double idle_s = std::get<1>(GetParam());
+  o.wind_mean_ned_m_s = Vec3(1.5, 0.5, 0.0);
+  o.turbulence = true;
+  o.turbulence_wind_speed_20ft_m_s = 2.0;
+  FlightHarness h(o);
+  const Vec3 legs[3] = {Vec3(15, 0, 0), Vec3(15, 15, 0), Vec3(0, 15, 0)};
+  std::vector<MissionItem> items;
+  items.push_back(waypoint(h, mav_cmd::kNavTakeoff, Vec3::Zero(), 10.0));
+  for (const Vec3& c : legs) items.push_back(waypoint(h, mav_cmd::kNavWaypoint, c, 10.0, 1.0));
+  MissionItem land = waypoint(h, mav_cmd::kNavLand, legs[2], 0.0);
+  items.push_back(land);
+  h.fc().set_mission(items);
+  h.run_for(idle_s);  // a ground station that takes its time
+  ASSERT_TRUE(h.arm_when_ready(10.0));
+  ASSERT_TRUE(h.fc().start_mission(0).accepted());
+  double lost_at = -1.0;
+  h.set_hook([&](FlightHarness& hh) {
+    if (lost_at < 0.0 && hh.status().armed && !hh.status().estimate.position_valid) lost_at = hh.t_s();
+  });
+  const bool ended = h.run_until([&] { return landed_and_disarmed(h); }, 120.0);
+  EXPECT_LT(lost_at, 0.0) << "position estimate lost at t = " << lost_at << " s";
+  ASSERT_TRUE(ended) << "mission did not end landed";
+  EXPECT_TRUE(h.status().mission_finished);
+  EXPECT_LT(horizontal(h.truth_p() - legs[2]), 1.5 + horizontal(h.gps_error()));
+}
+
+// A gyro bias step in flight (0.07 rad/s on pitch, the false rate the resting
+// x500 once showed) must not cost the position: the estimator re-learns the
+// bias, or resets to the GPS when its fusion keeps failing, and the mission
+// goes on.
+TEST(FlightTest, GyroBiasStepInFlightKeepsThePosition) {
+  FlightHarnessOptions o = windy(21);
+  FlightHarness h(o);
+  takeoff_to(h, 10.0);
+  h.run_for(3.0);
+  h.gyro_fault_rad_s = Vec3(0.01, -0.07, 0.02);
+  double lost_at = -1.0;
+  h.set_hook([&](FlightHarness& hh) {
+    if (lost_at < 0.0 && !hh.status().estimate.position_valid) lost_at = hh.t_s();
+  });
+  const Vec3 hold = h.truth_p();
+  const Vec3 gps0 = h.gps_error();
+  double max_error = 0.0, settled_error = 0.0;
+  for (double start = h.t_s(), end = start + 30.0; h.t_s() < end;) {
+    h.step();
+    const double e = (h.truth_p() - hold).norm();
+    max_error = std::max(max_error, e);
+    if (h.t_s() > start + 20.0) settled_error = std::max(settled_error, e);
+  }
+  const Vec3 bg = h.fc().estimator().gyro_bias_rad_s();
+  std::printf("[gyro bias step] max 3D error %.2f m over 30 s, %.2f m in the last 10 s; bias estimate (%.3f, %.3f, %.3f) rad/s; GPS resets %llu\n",
+              max_error, settled_error, bg.x(), bg.y(), bg.z(),
+              static_cast<unsigned long long>(h.fc().estimator().counters().gps_resets));
+  EXPECT_LT(lost_at, 0.0) << "position estimate lost at t = " << lost_at << " s";
+  EXPECT_EQ(h.status().mode, FlightMode::kHold);
+  // a 4 deg/s step tilts the vehicle before the bias is learned: a transient of
+  // a few metres, then the hold is back
+  EXPECT_LT(max_error, 8.0 + horizontal(h.gps_error() - gps0));
+  EXPECT_LT(settled_error, 1.0 + horizontal(h.gps_error() - gps0));
+  EXPECT_LT((bg - h.gyro_fault_rad_s).norm(), 0.01);
+}
+
+// GPS lost in flight: the failsafe lands without a position, and the landing
+// is still detected and the vehicle disarms.
+TEST(FlightTest, GpsLossInFlightLandsAndDisarms) {
+  FlightHarness h(windy(22));
+  takeoff_to(h, 10.0);
+  h.run_for(2.0);
+  h.feed_gps = false;
+  ASSERT_TRUE(h.run_until([&] { return landed_and_disarmed(h); }, 90.0)) << "no landing without a position";
+  bool failsafe = false;
+  for (const auto& e : h.events()) failsafe |= e.event.text == "Failsafe: no position estimate, landing";
+  EXPECT_TRUE(failsafe);
+  std::printf("[gps loss] landed and disarmed at t = %.1f s, %.1f m from where the GPS was lost\n", h.t_s(),
+              horizontal(h.truth_p()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, GcsMissionInTurbulence,
+                         ::testing::Combine(::testing::Values(1, 2, 3), ::testing::Values(0.0, 14.0, 60.0)));
 
 TEST(FlightTest, OffboardPositionThenVelocityThenTimeoutHolds) {
   FlightHarness h(windy(5));

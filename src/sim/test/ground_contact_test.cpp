@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "common/config.h"
@@ -173,6 +175,55 @@ TEST(GroundContactVehicle, AtRestWithMotorsOffNeitherDriftsNorSinks) {
   EXPECT_TRUE(m.sample().on_ground);
   // the accelerometer would read -g: the true acceleration is zero
   EXPECT_LT(m.sample().a_ned_m_s2.norm(), 1e-6);
+}
+
+// A vehicle resting on its feet in a steady wind (which pushes and pitches it)
+// must come to rest: the angular rate, which a gyro reads, goes to zero.
+// Regression: at 250 Hz the x500's feet damp its pitch faster than RK4 can
+// follow (h * rate = 7), and the resting body fell into a numerical limit
+// cycle with a steady 0.07 rad/s false pitch rate and no attitude change; an
+// estimator took it for gyro bias and lost its position after takeoff.
+class RestInWind : public ::testing::TestWithParam<std::tuple<const char*, Integrator>> {};
+
+INSTANTIATE_TEST_SUITE_P(PresetsAndIntegrators, RestInWind,
+                         ::testing::Combine(::testing::Values("x500", "iris", "hexa"),
+                                            ::testing::Values(Integrator::kRk4, Integrator::kSemiImplicitEuler)));
+
+TEST_P(RestInWind, AngularRateSettlesToZero) {
+  const ConfigNode root = ConfigNode::load_file(std::string(HILSIM_SOURCE_DIR) + "/models/presets/" +
+                                                std::get<0>(GetParam()) + ".yaml");
+  MultirotorParams p = read_multirotor_params(root);
+  p.integrator = std::get<1>(GetParam());
+  Multirotor m(p);
+  RigidBodyState s;
+  s.p_ned_m = Vec3(0, 0, -m.ground_clearance_m());
+  m.reset(s);
+  EnvironmentSample env;
+  env.wind_ned_m_s = Vec3(4.0, 1.5, 0.0);
+  double late_max_rate = 0.0;
+  for (int i = 0; i < 2500; ++i) {  // 10 s at 250 Hz
+    m.step(ActuatorInput{}, env, {}, 0.004);
+    if (i >= 1250) late_max_rate = std::max(late_max_rate, m.sample().state.omega_body_rad_s.norm());
+  }
+  std::printf("[rest in wind] %s: %d contact sub-steps, max |omega| over the last 5 s %.2e rad/s\n",
+              std::get<0>(GetParam()), m.contact_substeps(), late_max_rate);
+  EXPECT_TRUE(m.sample().on_ground);
+  EXPECT_LT(late_max_rate, 1e-4);
+  // the regularised Coulomb friction lets a steady side force creep the body
+  // at F / (mu F_n / v_slip): millimetres per second, documented in ground_contact.h
+  EXPECT_LT(m.sample().state.v_ned_m_s.norm(), 0.01);
+}
+
+TEST(GroundContact, RestingDampingRateMatchesASinglePointByHand) {
+  // one foot straight below the centre of mass: the normal damper acts on the
+  // vertical translation alone, c / m
+  GroundContactParams c;
+  c.points_body_m = {Vec3(0, 0, 0.1)};
+  c.damping_n_s_m = 50.0;
+  c.friction_coefficient = 0.0;
+  c.viscous_friction_n_s_m = 0.0;
+  const GroundContact contact(c);
+  EXPECT_NEAR(contact.resting_damping_rate_s(2.0, Mat3::Identity() * 0.02, kStandardGravity), 25.0, 1e-9);
 }
 
 TEST(GroundContactVehicle, TakesOffFromRestAndLandsAgain) {
