@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(hilsim VERSION 0.1.0 LANGUAGES C CXX)
 
 # hilsim: hardware/software-in-the-loop simulation of vehicle fleets.
-# Layers point one way: common <- math <- sim <- (world, autopilot);
+# Layers point one way: common <- math <- geo <- sim <- (world, autopilot);
 # mavlink and io know nothing of each other; router joins them; apps are thin.
 
 set(CMAKE_CXX_STANDARD 20)
@@ -52,7 +52,7 @@ endif()
 # libraries in layer order; a folder joins the build once it has a CMakeLists.txt
 # (HILSIM_SKIP leaves folders out, e.g. one under construction)
 set(HILSIM_SKIP "" CACHE STRING "semicolon-separated src/ folders to leave out of the build")
-foreach(lib common math sim mavlink io router runtime world autopilot companion)
+foreach(lib common math geo sim mavlink io router runtime world autopilot companion)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${lib}/CMakeLists.txt AND NOT lib IN_LIST HILSIM_SKIP)
     add_subdirectory(src/${lib})
   endif()

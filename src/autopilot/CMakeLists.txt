@@ -29,11 +29,11 @@ set(AUTOPILOT_TESTS
   test/flight_controller_test.cpp
   test/flight_test.cpp)
 set(AUTOPILOT_TEST_DEPS "")
-include(${CMAKE_CURRENT_SOURCE_DIR}/services.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/services.cmake)
 
 hilsim_library(autopilot
   SOURCES ${AUTOPILOT_SOURCES}
-  DEPS hilsim::sim hilsim::math hilsim::common)
+  DEPS hilsim::geo hilsim::sim hilsim::math hilsim::common)
 hilsim_tests(autopilot
   SOURCES ${AUTOPILOT_TESTS}
   DEPS hilsim::autopilot ${AUTOPILOT_TEST_DEPS})

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "math/rotation.h"
-#include "sim/magnetic_field.h"
+#include "geo/magnetic_field.h"
 
 namespace hilsim::autopilot {
 
@@ -81,8 +81,8 @@ double Estimator::distance_to_ground_m() const {
   return -p_.z();
 }
 
-sim::GeodeticPosition Estimator::geodetic_from_ned(const Vec3& p_ned_m) const {
-  return geodesy_ ? geodesy_->geodetic_from_ned(p_ned_m) : sim::GeodeticPosition{};
+geo::GeodeticPosition Estimator::geodetic_from_ned(const Vec3& p_ned_m) const {
+  return geodesy_ ? geodesy_->geodetic_from_ned(p_ned_m) : geo::GeodeticPosition{};
 }
 
 // ---- IMU: alignment and prediction ----
@@ -317,7 +317,7 @@ void Estimator::on_baro(const BaroInput& baro) {
 }
 
 void Estimator::init_origin(const GpsInput& gps) {
-  geodesy_.emplace(sim::GeodeticPosition{gps.lat_deg, gps.lon_deg, gps.alt_msl_m + p_.z()});
+  geodesy_.emplace(geo::GeodeticPosition{gps.lat_deg, gps.lon_deg, gps.alt_msl_m + p_.z()});
   // the position is where the GPS says: local (0, 0, z)
   p_.x() = 0.0;
   p_.y() = 0.0;
@@ -333,7 +333,7 @@ void Estimator::init_origin(const GpsInput& gps) {
     P_(kV + i, kV + i) = params_.gps_vel_noise_m_s * params_.gps_vel_noise_m_s;
   }
   // magnetic declination at the origin, then turn the heading by the change
-  const sim::WorldMagneticModel wmm = sim::WorldMagneticModel::builtin();
+  const geo::WorldMagneticModel wmm = geo::WorldMagneticModel::builtin();
   const Vec3 field = wmm.field_ned_gauss(gps.lat_deg, gps.lon_deg, gps.alt_msl_m, decimal_year_);
   const double declination = std::atan2(field.y(), field.x());
   q_ = (Quat(Eigen::AngleAxisd(declination - declination_rad_, Vec3::UnitZ())) * q_).normalized();

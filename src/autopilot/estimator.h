@@ -40,7 +40,7 @@
 
 #include "autopilot/flight_controller.h"
 #include "math/types.h"
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 
 namespace hilsim::autopilot {
 
@@ -124,9 +124,9 @@ class Estimator {
   std::uint64_t last_imu_us() const { return last_imu_us_; }
 
   // the local frame's origin (valid once origin_valid())
-  const sim::Geodesy* geodesy() const { return geodesy_ ? &*geodesy_ : nullptr; }
+  const geo::Geodesy* geodesy() const { return geodesy_ ? &*geodesy_ : nullptr; }
   // geodetic position of a local point; origin_valid() must hold
-  sim::GeodeticPosition geodetic_from_ned(const Vec3& p_ned_m) const;
+  geo::GeodeticPosition geodetic_from_ned(const Vec3& p_ned_m) const;
 
   // the state at an earlier time from the ring of past states (the oldest or
   // newest entry when t_us is outside it)
@@ -202,7 +202,7 @@ class Estimator {
   bool gps_aiding_ = false;
 
   // origin and declination
-  std::optional<sim::Geodesy> geodesy_;
+  std::optional<geo::Geodesy> geodesy_;
   double declination_rad_ = 0.0;
 
   // rangefinder

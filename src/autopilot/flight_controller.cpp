@@ -549,7 +549,7 @@ const char* FlightController::Impl::arming_refusal() const {
 void FlightController::Impl::set_home() {
   if (!estimator.origin_valid()) return;
   home_ned = estimator.p_ned_m();
-  const sim::GeodeticPosition g = estimator.geodetic_from_ned(home_ned);
+  const geo::GeodeticPosition g = estimator.geodetic_from_ned(home_ned);
   home_lat = g.lat_deg;
   home_lon = g.lon_deg;
   home_alt = g.alt_m;
@@ -1114,11 +1114,11 @@ void FlightController::Impl::fill_status() {
   e.distance_to_ground_m = estimator.distance_to_ground_m();
   // geodetic conversions at 25 Hz (about a microsecond each)
   if (e.origin_valid && (status_divider++ % 10 == 0)) {
-    const sim::GeodeticPosition g = estimator.geodetic_from_ned(e.p_ned_m);
+    const geo::GeodeticPosition g = estimator.geodetic_from_ned(e.p_ned_m);
     e.lat_deg = g.lat_deg;
     e.lon_deg = g.lon_deg;
     e.alt_msl_m = g.alt_m;
-    const sim::Geodesy* geo = estimator.geodesy();
+    const geo::Geodesy* geo = estimator.geodesy();
     e.origin_lat_deg = geo->origin().lat_deg;
     e.origin_lon_deg = geo->origin().lon_deg;
     e.origin_alt_msl_m = geo->origin().alt_m;
@@ -1358,8 +1358,8 @@ CommandOutcome FlightController::reposition(double lat_deg, double lon_deg, doub
   }
   if (!m.armed || m.landed) return {CommandResult::kTemporarilyRejected, "Reposition denied: not flying"};
   const Vec3 p = m.estimator.p_ned_m();
-  const sim::GeodeticPosition here = m.estimator.geodetic_from_ned(p);
-  const sim::GeodeticPosition target{std::isfinite(lat_deg) ? lat_deg : here.lat_deg,
+  const geo::GeodeticPosition here = m.estimator.geodetic_from_ned(p);
+  const geo::GeodeticPosition target{std::isfinite(lat_deg) ? lat_deg : here.lat_deg,
                                      std::isfinite(lon_deg) ? lon_deg : here.lon_deg,
                                      std::isfinite(alt_msl_m) ? alt_msl_m : here.alt_m};
   m.enter_mode(FlightMode::kHold);

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "autopilot/flight_controller.h"
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 
 namespace hilsim::autopilot {
 
@@ -63,7 +63,7 @@ inline constexpr int kBodyFrd = 12;
 
 // where mission coordinates are resolved
 struct MissionFrame {
-  const sim::Geodesy* geodesy = nullptr;  // local origin; null: no global frames
+  const geo::Geodesy* geodesy = nullptr;  // local origin; null: no global frames
   double home_alt_msl_m = 0.0;
   Vec3 home_ned_m = Vec3::Zero();
   Vec3 current_ned_m = Vec3::Zero();      // for "here" coordinates

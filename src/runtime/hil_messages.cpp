@@ -76,7 +76,7 @@ mavlink::Frame HilPublisher::hil_gps(const sim::GpsSample& g, std::uint64_t time
   return mavlink::pack(m, sysid_, compid_, next_seq());
 }
 
-mavlink::Frame HilPublisher::hil_state_quaternion(const sim::KinematicSample& t, const sim::Geodesy& geodesy,
+mavlink::Frame HilPublisher::hil_state_quaternion(const sim::KinematicSample& t, const geo::Geodesy& geodesy,
                                                   const Vec3& f_frd, const Vec3& wind_ned, double rho,
                                                   std::uint64_t time_usec) {
   mavlink::HilStateQuaternion m;
@@ -87,7 +87,7 @@ mavlink::Frame HilPublisher::hil_state_quaternion(const sim::KinematicSample& t,
   m.rollspeed = static_cast<float>(t.state.omega_body_rad_s.x());
   m.pitchspeed = static_cast<float>(t.state.omega_body_rad_s.y());
   m.yawspeed = static_cast<float>(t.state.omega_body_rad_s.z());
-  const sim::GeodeticPosition g = geodesy.geodetic_from_ned(t.state.p_ned_m);
+  const geo::GeodeticPosition g = geodesy.geodetic_from_ned(t.state.p_ned_m);
   m.lat = clamp_round<std::int32_t>(g.lat_deg * 1e7);
   m.lon = clamp_round<std::int32_t>(g.lon_deg * 1e7);
   m.alt = clamp_round<std::int32_t>(g.alt_m * 1e3);

@@ -16,7 +16,7 @@
 #include <optional>
 
 #include "mavlink/frame.h"
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 #include "sim/sensor_suite.h"
 #include "sim/vehicle_state.h"
 
@@ -41,7 +41,7 @@ class HilPublisher {
   mavlink::Frame hil_sensor(const sim::SensorOutputs& s, std::uint64_t time_usec, std::uint8_t id = 0);
   mavlink::Frame hil_gps(const sim::GpsSample& gps, std::uint64_t time_usec, std::uint8_t id = 0);
   // ground truth; never for HITL (it overwrites the board's estimates)
-  mavlink::Frame hil_state_quaternion(const sim::KinematicSample& truth, const sim::Geodesy& geodesy,
+  mavlink::Frame hil_state_quaternion(const sim::KinematicSample& truth, const geo::Geodesy& geodesy,
                                       const Vec3& specific_force_frd_m_s2, const Vec3& wind_ned_m_s,
                                       double air_density_kg_m3, std::uint64_t time_usec);
   mavlink::Frame distance_sensor(const sim::RangeSample& range, std::uint64_t time_usec);

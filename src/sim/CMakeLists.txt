@@ -4,8 +4,8 @@
 # and the Vehicle that joins them.
 set(SIM_SOURCES "")
 set(SIM_TESTS test/world_query_test.cpp)
-include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sensors.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sensors.cmake)
 # the Vehicle joins both halves
 list(APPEND SIM_SOURCES vehicle.cpp)
 list(APPEND SIM_TESTS test/vehicle_test.cpp)
@@ -13,7 +13,7 @@ list(APPEND SIM_SOURCES model_run.cpp)
 list(APPEND SIM_TESTS test/model_run_test.cpp)
 hilsim_library(sim
   SOURCES ${SIM_SOURCES}
-  DEPS hilsim::math hilsim::common GeographicLib::GeographicLib ${CMAKE_DL_LIBS})
+  DEPS hilsim::geo hilsim::math hilsim::common ${CMAKE_DL_LIBS})
 hilsim_tests(sim
   SOURCES ${SIM_TESTS}
   DEPS hilsim::sim)

@@ -1,19 +1,8 @@
 #include "sim/environment.h"
 
-#include <GeographicLib/NormalGravity.hpp>
-
 #include <cmath>
 
 namespace hilsim::sim {
-namespace {
-
-double normal_gravity_magnitude(double lat_deg, double height_m) {
-  double gamma_north = 0.0, gamma_up = 0.0;
-  GeographicLib::NormalGravity::WGS84().Gravity(lat_deg, height_m, gamma_north, gamma_up);
-  return std::hypot(gamma_north, gamma_up);
-}
-
-}  // namespace
 
 Environment::Environment(const EnvironmentConfig& config, const WorldQuery* world)
     : config_(config),
@@ -26,16 +15,16 @@ Environment::Environment(const EnvironmentConfig& config, const WorldQuery* worl
   if (m.source == MagneticFieldConfig::Source::kFixed) {
     field_ned_gauss_ = m.fixed_ned_gauss;
   } else {
-    const WorldMagneticModel wmm =
-        m.cof_path.empty() ? WorldMagneticModel::builtin() : WorldMagneticModel(load_wmm_cof_file(m.cof_path));
+    const geo::WorldMagneticModel wmm =
+        m.cof_path.empty() ? geo::WorldMagneticModel::builtin() : geo::WorldMagneticModel(geo::load_wmm_cof_file(m.cof_path));
     field_ned_gauss_ =
         wmm.field_ned_gauss(config_.origin.lat_deg, config_.origin.lon_deg, config_.origin.alt_m, m.decimal_year);
   }
   // gravity: normal gravity at the origin and its vertical gradient (central difference over +-100 m)
   if (config_.gravity == EnvironmentConfig::GravityModel::kWgs84) {
     const double lat = config_.origin.lat_deg, h = config_.origin.alt_m;
-    gravity_origin_m_s2_ = normal_gravity_magnitude(lat, h);
-    gravity_gradient_s2_ = (normal_gravity_magnitude(lat, h + 100.0) - normal_gravity_magnitude(lat, h - 100.0)) / 200.0;
+    gravity_origin_m_s2_ = geo::normal_gravity_m_s2(lat, h);
+    gravity_gradient_s2_ = (geo::normal_gravity_m_s2(lat, h + 100.0) - geo::normal_gravity_m_s2(lat, h - 100.0)) / 200.0;
   }
 }
 

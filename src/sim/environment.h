@@ -18,21 +18,34 @@
 // thread-safe when nothing calls sample() concurrently.
 
 #include <cstdint>
+#include <string>
 
 #include "common/time.h"
 #include "math/types.h"
 #include "sim/atmosphere.h"
-#include "sim/geodesy.h"
-#include "sim/magnetic_field.h"
+#include "geo/geodesy.h"
+#include "geo/magnetic_field.h"
 #include "sim/vehicle_state.h"
 #include "sim/wind.h"
 #include "sim/world_query.h"
 
 namespace hilsim::sim {
 
+// How the environment picks its field.
+struct MagneticFieldConfig {
+  enum class Source { kWorldMagneticModel, kFixed };
+  Source source = Source::kWorldMagneticModel;
+  // used when source == kFixed: jMAVSim's field at its default origin (Zurich)
+  Vec3 fixed_ned_gauss = Vec3(0.215, 0.010, 0.430);
+  // epoch at which the WMM is evaluated (no wall clock in the core)
+  double decimal_year = 2026.0;
+  // a .COF file; empty uses the built-in WMM2025
+  std::string cof_path;
+};
+
 struct EnvironmentConfig {
   // PX4's default SITL home (Zurich), as jMAVSim and Gazebo use it
-  GeodeticPosition origin{47.397742, 8.545594, 488.0};
+  geo::GeodeticPosition origin{47.397742, 8.545594, 488.0};
   enum class GravityModel {
     kConstant,  // kStandardGravity, straight down
     kWgs84,     // WGS-84 normal gravity at the origin latitude, with its height gradient
@@ -50,7 +63,7 @@ class Environment {
 
   EnvironmentSample sample(const Vec3& p_ned_m, TimeNs t_ns);
 
-  const Geodesy& geodesy() const { return geodesy_; }
+  const geo::Geodesy& geodesy() const { return geodesy_; }
   const WorldQuery& world() const { return world_ ? *world_ : flat_ground_; }
   const EnvironmentConfig& config() const { return config_; }
 
@@ -65,7 +78,7 @@ class Environment {
 
  private:
   EnvironmentConfig config_;
-  Geodesy geodesy_;
+  geo::Geodesy geodesy_;
   const WorldQuery* world_;
   FlatGround flat_ground_;
   WindModel wind_;

@@ -28,7 +28,7 @@ Gps::Gps(const GpsConfig& config, double sim_rate_hz, std::uint64_t seed)
   epv_m_ = config.reported_epv_m > 0.0 ? config.reported_epv_m : sigma_v;
 }
 
-const GpsSample& Gps::measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ned_m_s, const Geodesy& geodesy) {
+const GpsSample& Gps::measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ned_m_s, const geo::Geodesy& geodesy) {
   const GpsConfig& c = config_;
   // position: wandering error plus white noise
   gm_error_ned_m_ = Vec3(gm_phi_ * gm_error_ned_m_.x() + gm_gain_h_ * rng_.gaussian(),
@@ -36,7 +36,7 @@ const GpsSample& Gps::measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ne
                          gm_phi_ * gm_error_ned_m_.z() + gm_gain_v_ * rng_.gaussian());
   const Vec3 white(c.horizontal_noise_stddev_m * rng_.gaussian(), c.horizontal_noise_stddev_m * rng_.gaussian(),
                    c.vertical_noise_stddev_m * rng_.gaussian());
-  const GeodeticPosition g = geodesy.geodetic_from_ned(p_ned_m + gm_error_ned_m_ + white);
+  const geo::GeodeticPosition g = geodesy.geodetic_from_ned(p_ned_m + gm_error_ned_m_ + white);
 
   GpsSample m;
   m.t_ns = t_ns;

@@ -20,7 +20,7 @@
 #include "common/time.h"
 #include "math/random.h"
 #include "math/types.h"
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 #include "sim/sensor_noise.h"
 
 namespace hilsim::sim {
@@ -64,7 +64,7 @@ class Gps {
   std::uint32_t divisor() const { return divisor_; }
   bool due(std::uint64_t step_index) const { return step_index % divisor_ == 0; }
 
-  const GpsSample& measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ned_m_s, const Geodesy& geodesy);
+  const GpsSample& measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ned_m_s, const geo::Geodesy& geodesy);
   const GpsSample& sample() const { return sample_; }
   // the present Gauss-Markov position error (NED, m)
   const Vec3& position_error_ned_m() const { return gm_error_ned_m_; }

@@ -1,17 +1,9 @@
 # Environment and sensor models (included by CMakeLists.txt).
-# The WMM coefficient file is compiled in: data/WMM.COF -> magnetic_field_data.cpp.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/WMM.COF HILSIM_WMM_COF_TEXT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/data/WMM.COF ${CMAKE_CURRENT_SOURCE_DIR}/magnetic_field_data.cpp.in)
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/magnetic_field_data.cpp.in
-  ${CMAKE_CURRENT_BINARY_DIR}/magnetic_field_data.cpp @ONLY)
+# (geodesy and the magnetic model live in src/geo)
 
 list(APPEND SIM_SOURCES
   world_query.cpp
   atmosphere.cpp
-  geodesy.cpp
-  magnetic_field.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/magnetic_field_data.cpp
   wind.cpp
   environment.cpp
   sensor_noise.cpp
@@ -28,8 +20,6 @@ list(REMOVE_DUPLICATES SIM_SOURCES)
 
 list(APPEND SIM_TESTS
   test/atmosphere_test.cpp
-  test/geodesy_test.cpp
-  test/magnetic_field_test.cpp
   test/wind_test.cpp
   test/environment_test.cpp
   test/sensor_noise_test.cpp

@@ -8,8 +8,8 @@
 
 #include "math/random.h"
 #include "math/rotation.h"
-#include "sim/geodesy.h"
-#include "sim/magnetic_field.h"
+#include "geo/geodesy.h"
+#include "geo/magnetic_field.h"
 
 namespace hilsim::autopilot {
 namespace {
@@ -25,7 +25,7 @@ struct Truth {
 class SyntheticSensors {
  public:
   explicit SyntheticSensors(std::uint64_t seed = 3) : rng_(seed), geodesy_({47.397742, 8.545594, 488.0}) {
-    field_ned_ = sim::WorldMagneticModel::builtin().field_ned_gauss(47.397742, 8.545594, 488.0, 2026.0);
+    field_ned_ = geo::WorldMagneticModel::builtin().field_ned_gauss(47.397742, 8.545594, 488.0, 2026.0);
   }
   Vec3 gyro_bias = Vec3::Zero();
   Vec3 gps_offset_ned_m = Vec3::Zero();  // a jump in the receiver's position
@@ -50,7 +50,7 @@ class SyntheticSensors {
       if (k_ % 25 == 0) {
         // the receiver reports the state of gps_delay_s ago
         const Truth old = trajectory(std::max(t - gps_delay_s, 0.0));
-        const sim::GeodeticPosition g = geodesy_.geodetic_from_ned(old.p + gps_offset_ned_m + noise(0.05));
+        const geo::GeodeticPosition g = geodesy_.geodetic_from_ned(old.p + gps_offset_ned_m + noise(0.05));
         GpsInput gps;
         gps.t_us = t_us;
         gps.lat_deg = g.lat_deg;
@@ -67,12 +67,12 @@ class SyntheticSensors {
   }
   const Truth& last() const { return last_; }
   // the estimator's local frame starts where the first GPS fix was: compare displacements
-  const sim::Geodesy& geodesy() const { return geodesy_; }
+  const geo::Geodesy& geodesy() const { return geodesy_; }
 
  private:
   Vec3 noise(double sigma) { return Vec3(rng_.gaussian(sigma), rng_.gaussian(sigma), rng_.gaussian(sigma)); }
   Rng rng_;
-  sim::Geodesy geodesy_;
+  geo::Geodesy geodesy_;
   Vec3 field_ned_;
   long k_ = 0;
   Truth last_;

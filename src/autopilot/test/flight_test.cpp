@@ -48,7 +48,7 @@ bool landed_and_disarmed(FlightHarness& h) { return !h.status().armed && h.statu
 // a global (relative-altitude) waypoint at a truth NED point
 MissionItem waypoint(FlightHarness& h, std::uint16_t command, const Vec3& p_ned_m, double rel_alt_m,
                      double acceptance_m = 0.0) {
-  const sim::GeodeticPosition g = h.vehicle().environment().geodesy().geodetic_from_ned(p_ned_m);
+  const geo::GeodeticPosition g = h.vehicle().environment().geodesy().geodetic_from_ned(p_ned_m);
   MissionItem item;
   item.command = command;
   item.frame = mav_frame::kGlobalRelativeAltInt;
@@ -311,7 +311,7 @@ TEST(FlightTest, ReturnToLaunchFromThirtyMetres) {
   h.fc().parameters().set("RTL_RETURN_ALT", 15.0);
   const Vec3 home_truth = h.truth_p();
   takeoff_to(h, 10.0);
-  const sim::GeodeticPosition away = h.vehicle().environment().geodesy().geodetic_from_ned(Vec3(0.0, 30.0, 0.0));
+  const geo::GeodeticPosition away = h.vehicle().environment().geodesy().geodetic_from_ned(Vec3(0.0, 30.0, 0.0));
   ASSERT_TRUE(h.fc().reposition(away.lat_deg, away.lon_deg, NAN).accepted());
   ASSERT_TRUE(h.run_until([&] { return horizontal(h.truth_p() - home_truth - Vec3(0, 30, 0)) < 1.5 && h.truth_v().norm() < 0.3; }, 30.0));
   ASSERT_TRUE(h.fc().return_to_launch().accepted());

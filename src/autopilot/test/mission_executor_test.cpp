@@ -16,7 +16,7 @@ class MissionExecutorTest : public ::testing::Test {
     frame_.home_alt_msl_m = kHomeAlt;
   }
   MissionItem global(std::uint16_t cmd, const Vec3& p_ned, double rel_alt) const {
-    const sim::GeodeticPosition g = geodesy_.geodetic_from_ned(p_ned);
+    const geo::GeodeticPosition g = geodesy_.geodetic_from_ned(p_ned);
     MissionItem item;
     item.command = cmd;
     item.frame = mav_frame::kGlobalRelativeAltInt;
@@ -34,7 +34,7 @@ class MissionExecutorTest : public ::testing::Test {
     MissionStepEvents local;
     return exec_.update(ctx, ev ? ev : &local);
   }
-  sim::Geodesy geodesy_;
+  geo::Geodesy geodesy_;
   MissionFrame frame_;
   MissionExecutor exec_;
 };

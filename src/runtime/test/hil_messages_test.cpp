@@ -87,7 +87,7 @@ TEST(HilPublisher, GroundTruthAndDistance) {
   sim::KinematicSample t;
   t.state.p_ned_m = Vec3(10, 0, -5);
   t.state.v_ned_m_s = Vec3(2, 0, 0);
-  const sim::Geodesy geo({47.0, 8.0, 500.0});
+  const geo::Geodesy geo({47.0, 8.0, 500.0});
   HilPublisher pub(1);
   mavlink::HilStateQuaternion q;
   ASSERT_TRUE(mavlink::unpack(pub.hil_state_quaternion(t, geo, Vec3(0, 0, -kStandardGravity), Vec3::Zero(), 1.225, 9), q));

@@ -66,7 +66,7 @@ TEST(Environment, MagneticFieldFromWmmOrFixed) {
   const Environment fixed(c);
   EXPECT_EQ(fixed.magnetic_field_ned_gauss(Vec3(100, 0, 0)), Vec3(0.2, -0.05, 0.4));
   c.magnetic.source = MagneticFieldConfig::Source::kWorldMagneticModel;
-  c.magnetic.cof_path = HILSIM_SOURCE_DIR "/src/sim/data/WMM.COF";
+  c.magnetic.cof_path = HILSIM_SOURCE_DIR "/src/geo/data/WMM.COF";
   const Environment from_file(c);
   EXPECT_EQ(from_file.magnetic_field_ned_gauss(), wmm.magnetic_field_ned_gauss());
 }

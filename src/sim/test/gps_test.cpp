@@ -16,15 +16,15 @@ GpsConfig noiseless() {
   return c;
 }
 
-const GeodeticPosition kOrigin{47.397742, 8.545594, 488.0};
+const geo::GeodeticPosition kOrigin{47.397742, 8.545594, 488.0};
 
 TEST(Gps, ReportsTheGeodesyOfTheTruePosition) {
-  const Geodesy geo(kOrigin);
+  const geo::Geodesy geo(kOrigin);
   Gps gps(noiseless(), 250.0, 1);
   EXPECT_EQ(gps.divisor(), 25u);
   const Vec3 p(1234.0, -567.0, -30.0);
   const GpsSample& s = gps.measure(0, p, Vec3(3.0, 4.0, -1.0), geo);
-  const GeodeticPosition g = geo.geodetic_from_ned(p);
+  const geo::GeodeticPosition g = geo.geodetic_from_ned(p);
   EXPECT_DOUBLE_EQ(s.lat_deg, g.lat_deg);
   EXPECT_DOUBLE_EQ(s.lon_deg, g.lon_deg);
   EXPECT_DOUBLE_EQ(s.alt_msl_m, g.alt_m);
@@ -37,7 +37,7 @@ TEST(Gps, ReportsTheGeodesyOfTheTruePosition) {
 }
 
 TEST(Gps, CourseIsClockwiseFromNorthInZeroTo360) {
-  const Geodesy geo(kOrigin);
+  const geo::Geodesy geo(kOrigin);
   Gps gps(noiseless(), 250.0, 1);
   EXPECT_NEAR(gps.measure(0, Vec3::Zero(), Vec3(0, -1, 0), geo).course_deg, 270.0, 1e-12);
   EXPECT_NEAR(gps.measure(0, Vec3::Zero(), Vec3(-1, 0, 0), geo).course_deg, 180.0, 1e-12);
@@ -45,7 +45,7 @@ TEST(Gps, CourseIsClockwiseFromNorthInZeroTo360) {
 }
 
 TEST(Gps, DelayReportsTheTruthFromNOutputsEarlier) {
-  const Geodesy geo(kOrigin);
+  const geo::Geodesy geo(kOrigin);
   GpsConfig c = noiseless();
   c.rate_hz = 20.0;
   c.delay_samples = 4;  // 200 ms, as jMAVSim
@@ -62,7 +62,7 @@ TEST(Gps, DelayReportsTheTruthFromNOutputsEarlier) {
 
 TEST(Gps, PositionErrorHasTheConfiguredSigma) {
   // across receivers the Gauss-Markov error starts stationary: sigma^2 = gm^2 + white^2
-  const Geodesy geo(kOrigin);
+  const geo::Geodesy geo(kOrigin);
   GpsConfig c;
   std::vector<double> north, down;
   for (int k = 0; k < 3000; ++k) {
@@ -88,7 +88,7 @@ TEST(Gps, PositionErrorHasTheConfiguredSigma) {
 
 TEST(Gps, ErrorWandersSlowly) {
   // one receiver: consecutive outputs 0.1 s apart differ far less than the error itself
-  const Geodesy geo(kOrigin);
+  const geo::Geodesy geo(kOrigin);
   GpsConfig c;
   c.horizontal_noise_stddev_m = 0.0;
   Gps gps(c, 250.0, 5);

@@ -146,10 +146,10 @@ TEST(EnvironmentConfigReader, ErrorsNameTheKey) {
 }
 
 TEST(EnvironmentConfigReader, CofFileIsRelativeToTheYamlFile) {
-  const std::string fake_file = HILSIM_SOURCE_DIR "/src/sim/data/scenario.yaml";
+  const std::string fake_file = HILSIM_SOURCE_DIR "/src/geo/data/scenario.yaml";
   const EnvironmentConfig c =
       read_environment_config(ConfigNode::load_string("magnetic: {cof_file: WMM.COF}", fake_file));
-  EXPECT_EQ(c.magnetic.cof_path, HILSIM_SOURCE_DIR "/src/sim/data/WMM.COF");
+  EXPECT_EQ(c.magnetic.cof_path, HILSIM_SOURCE_DIR "/src/geo/data/WMM.COF");
 }
 
 }  // namespace

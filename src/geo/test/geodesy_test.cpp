@@ -1,10 +1,10 @@
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace hilsim::sim {
+namespace hilsim::geo {
 namespace {
 
 constexpr double kA = 6378137.0;
@@ -81,4 +81,4 @@ TEST(Geodesy, RejectsABadOrigin) {
 }
 
 }  // namespace
-}  // namespace hilsim::sim
+}  // namespace hilsim::geo

@@ -1,11 +1,11 @@
-#include "sim/magnetic_field.h"
+#include "geo/magnetic_field.h"
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-namespace hilsim::sim {
+namespace hilsim::geo {
 namespace {
 
 // WGS-84 ellipsoid and the WMM reference radius
@@ -170,4 +170,4 @@ Vec3 WorldMagneticModel::field_ned_nt(double lat_deg, double lon_deg, double hei
   return Vec3(north * cp - down * sp, east, north * sp + down * cp);
 }
 
-}  // namespace hilsim::sim
+}  // namespace hilsim::geo

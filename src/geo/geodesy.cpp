@@ -1,19 +1,27 @@
-#include "sim/geodesy.h"
+#include "geo/geodesy.h"
 
 #include <GeographicLib/Geocentric.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
+#include <GeographicLib/NormalGravity.hpp>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace hilsim::sim {
+namespace hilsim::geo {
+
+struct Geodesy::LocalFrame {
+  GeographicLib::LocalCartesian enu;
+};
 
 Geodesy::Geodesy(const GeodeticPosition& origin) : origin_(origin) {
   if (!std::isfinite(origin.lat_deg) || std::abs(origin.lat_deg) > 90.0 || !std::isfinite(origin.lon_deg) ||
       !std::isfinite(origin.alt_m))
     throw std::invalid_argument("Geodesy: origin latitude must be in [-90, 90] deg and all values finite, got lat " +
                                 std::to_string(origin.lat_deg) + ", lon " + std::to_string(origin.lon_deg));
-  enu_.Reset(origin.lat_deg, origin.lon_deg, origin.alt_m);
+  auto frame = std::make_shared<LocalFrame>();
+  frame->enu.Reset(origin.lat_deg, origin.lon_deg, origin.alt_m);
+  enu_ = std::move(frame);
   origin_ecef_m_ = ecef_from_geodetic(origin);
   // NED axes at the origin expressed in ECEF (columns: north, east, down)
   const double lat = origin.lat_deg * kDegToRad;
@@ -26,13 +34,13 @@ Geodesy::Geodesy(const GeodeticPosition& origin) : origin_(origin) {
 
 Vec3 Geodesy::ned_from_geodetic(const GeodeticPosition& position) const {
   double e, n, u;
-  enu_.Forward(position.lat_deg, position.lon_deg, position.alt_m, e, n, u);
+  enu_->enu.Forward(position.lat_deg, position.lon_deg, position.alt_m, e, n, u);
   return Vec3(n, e, -u);
 }
 
 GeodeticPosition Geodesy::geodetic_from_ned(const Vec3& p_ned_m) const {
   GeodeticPosition out;
-  enu_.Reverse(p_ned_m.y(), p_ned_m.x(), -p_ned_m.z(), out.lat_deg, out.lon_deg, out.alt_m);
+  enu_->enu.Reverse(p_ned_m.y(), p_ned_m.x(), -p_ned_m.z(), out.lat_deg, out.lon_deg, out.alt_m);
   return out;
 }
 
@@ -56,4 +64,10 @@ GeodeticPosition Geodesy::geodetic_from_ecef(const Vec3& p_ecef_m) {
   return out;
 }
 
-}  // namespace hilsim::sim
+double normal_gravity_m_s2(double lat_deg, double height_m) {
+  double gamma_north = 0.0, gamma_up = 0.0;
+  GeographicLib::NormalGravity::WGS84().Gravity(lat_deg, height_m, gamma_north, gamma_up);
+  return std::hypot(gamma_north, gamma_up);
+}
+
+}  // namespace hilsim::geo

@@ -9,14 +9,17 @@
 // above the WGS-84 ellipsoid; hilsim ships no geoid, so they stand in for
 // mean-sea-level altitudes (the geoid undulation is taken as zero).
 //
+// GeographicLib stays behind this header (the flight software includes it).
+//
 // Cost: about a microsecond per conversion; call it at GPS rate, not per step.
-// Thread safety: immutable after construction; const methods are thread-safe.
+// Thread safety: immutable after construction (copies share the immutable
+// GeographicLib state); const methods are thread-safe.
 
-#include <GeographicLib/LocalCartesian.hpp>
+#include <memory>
 
 #include "math/types.h"
 
-namespace hilsim::sim {
+namespace hilsim::geo {
 
 struct GeodeticPosition {
   double lat_deg = 0.0;
@@ -41,10 +44,15 @@ class Geodesy {
   static GeodeticPosition geodetic_from_ecef(const Vec3& p_ecef_m);
 
  private:
+  struct LocalFrame;  // GeographicLib::LocalCartesian at the origin
   GeodeticPosition origin_;
-  GeographicLib::LocalCartesian enu_;
+  std::shared_ptr<const LocalFrame> enu_;
   Vec3 origin_ecef_m_;
   Mat3 r_ecef_ned_;
 };
 
-}  // namespace hilsim::sim
+// magnitude of WGS-84 normal gravity (ellipsoid plus centrifugal) at a
+// geodetic latitude and height above the ellipsoid, m/s^2
+double normal_gravity_m_s2(double lat_deg, double height_m);
+
+}  // namespace hilsim::geo

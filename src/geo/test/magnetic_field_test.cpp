@@ -1,11 +1,11 @@
-#include "sim/magnetic_field.h"
+#include "geo/magnetic_field.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace hilsim::sim {
+namespace hilsim::geo {
 namespace {
 
 // WMM2025 official test values (WMM2025_TEST_VALUES.txt, NOAA NCEI / BGS):
@@ -87,7 +87,7 @@ TEST(WorldMagneticModel, IsFiniteAtThePoles) {
 }
 
 TEST(WorldMagneticModel, LoadsTheShippedFile) {
-  const MagneticModelCoefficients file = load_wmm_cof_file(HILSIM_SOURCE_DIR "/src/sim/data/WMM.COF");
+  const MagneticModelCoefficients file = load_wmm_cof_file(HILSIM_SOURCE_DIR "/src/geo/data/WMM.COF");
   const MagneticModelCoefficients builtin = WorldMagneticModel::builtin().coefficients();
   EXPECT_EQ(file.model_name, builtin.model_name);
   EXPECT_EQ(file.g_nt, builtin.g_nt);
@@ -114,4 +114,4 @@ TEST(WorldMagneticModel, DecimalYear) {
 }
 
 }  // namespace
-}  // namespace hilsim::sim
+}  // namespace hilsim::geo

@@ -6,7 +6,7 @@
 // Legendre functions, secular variation linear in decimal years, rotation of
 // the geocentric components back to the geodetic NED frame.
 //
-// The built-in coefficients are WMM2025 (src/sim/data/WMM.COF, compiled in);
+// The built-in coefficients are WMM2025 (src/geo/data/WMM.COF, compiled in);
 // another .COF file in the same format can be loaded.
 //
 // Units: the model works in nanotesla; 1 gauss = 1e5 nT.
@@ -17,7 +17,7 @@
 
 #include "math/types.h"
 
-namespace hilsim::sim {
+namespace hilsim::geo {
 
 inline constexpr double kNanoteslaPerGauss = 1e5;
 
@@ -72,16 +72,4 @@ class WorldMagneticModel {
   MagneticModelCoefficients c_;
 };
 
-// How the environment picks its field.
-struct MagneticFieldConfig {
-  enum class Source { kWorldMagneticModel, kFixed };
-  Source source = Source::kWorldMagneticModel;
-  // used when source == kFixed: jMAVSim's field at its default origin (Zurich)
-  Vec3 fixed_ned_gauss = Vec3(0.215, 0.010, 0.430);
-  // epoch at which the WMM is evaluated (no wall clock in the core)
-  double decimal_year = 2026.0;
-  // a .COF file; empty uses the built-in WMM2025
-  std::string cof_path;
-};
-
-}  // namespace hilsim::sim
+}  // namespace hilsim::geo
