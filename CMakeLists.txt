@@ -49,6 +49,18 @@ if(HILSIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# the build tree mirrors the install prefix: build/share/hilsim/<kind> links
+# to the source tree's data, so programs in build/apps find it as they find
+# <prefix>/share/hilsim when installed (common/data_dirs.h)
+set(HILSIM_BUILD_DATA_DIR ${PROJECT_BINARY_DIR}/share/hilsim)
+file(MAKE_DIRECTORY ${HILSIM_BUILD_DATA_DIR})
+foreach(link presets=models/presets airframes=airframes scenarios=scenarios tools=tools)
+  string(REPLACE "=" ";" pair ${link})
+  list(GET pair 0 kind)
+  list(GET pair 1 source)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${source} ${HILSIM_BUILD_DATA_DIR}/${kind} SYMBOLIC)
+endforeach()
+
 # libraries in layer order; a folder joins the build once it has a CMakeLists.txt
 # (HILSIM_SKIP leaves folders out, e.g. one under construction)
 set(HILSIM_SKIP "" CACHE STRING "semicolon-separated src/ folders to leave out of the build")

@@ -1,8 +1,6 @@
 # Thin main()s. Each command's logic lives in a library; these only dispatch.
 add_executable(hilsim hilsim_main.cpp)
 target_link_libraries(hilsim PRIVATE hilsim::runtime hilsim::router hilsim_warnings)
-target_compile_definitions(hilsim PRIVATE
-  HILSIM_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/report/hilsim_report.py"
-  HILSIM_PYTHON="${HILSIM_PYTHON}")
-include(model.cmake OPTIONAL)
-include(autopilot.cmake OPTIONAL)
+target_compile_definitions(hilsim PRIVATE HILSIM_PYTHON="${HILSIM_PYTHON}")
+include(model.cmake)
+include(autopilot.cmake)

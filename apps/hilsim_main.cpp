@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/data_dirs.h"
 #include "router/route_command.h"
 #include "runtime/core.h"
 #include "runtime/run_command.h"
@@ -58,7 +59,12 @@ int cmd_validate(int argc, char** argv) {
 
 int cmd_report(int argc, char** argv) {
   std::vector<char*> args;
-  std::string python = HILSIM_PYTHON, script = HILSIM_REPORT_SCRIPT;
+  std::string python = HILSIM_PYTHON, script = hilsim::find_data_file("tools", "report/hilsim_report.py");
+  if (script.empty()) {
+    std::fprintf(stderr, "error: tools/report/hilsim_report.py not found in %s\n",
+                 hilsim::describe_data_dirs("tools").c_str());
+    return 1;
+  }
   args.push_back(python.data());
   args.push_back(script.data());
   for (int i = 0; i < argc; ++i) args.push_back(argv[i]);

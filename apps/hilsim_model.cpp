@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/data_dirs.h"
 #include "sim/model_run.h"
 
 namespace {
@@ -25,7 +26,9 @@ int fail(const std::string& what, int status) {
 
 // replaces this process with the plotting script; returns only on failure
 int exec_plot(const hilsim::sim::ModelRunOptions& o) {
-  std::string python = HILSIM_PYTHON, script = HILSIM_PLOT_SCRIPT, csv = o.out_path, out_flag = "--out",
+  std::string script = hilsim::find_data_file("tools", "plot_model_run.py");
+  if (script.empty()) return fail("--plot: tools/plot_model_run.py not found in " + hilsim::describe_data_dirs("tools"), 1);
+  std::string python = HILSIM_PYTHON, csv = o.out_path, out_flag = "--out",
               png = o.plot_path, title_flag = "--title", title = o.preset;
   std::vector<char*> args = {python.data(), script.data(), csv.data(), out_flag.data(), png.data(),
                              title_flag.data(), title.data(), nullptr};

@@ -37,6 +37,6 @@ function(hilsim_tests name)
   target_compile_definitions(${name}_test PRIVATE
     HILSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HILSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name}_test DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${name}
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${name} ENVIRONMENT "HILSIM_DATA_DIR=${HILSIM_BUILD_DATA_DIR}"
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()

@@ -1,5 +1,6 @@
 # hilsim-autopilot: the reference multirotor flight software (a pure library:
-# no sockets, threads or clocks) and, from services.cmake, the MAVLink
+# no sockets, threads or clocks; it knows its airframe files, never the
+# simulator's models: it does not link hilsim::sim) and, from services.cmake, the MAVLink
 # services on top of it. services.cmake appends to AUTOPILOT_SOURCES /
 # AUTOPILOT_TESTS (and may add its own targets, e.g. the program, linking
 # hilsim::autopilot).
@@ -11,6 +12,7 @@ set(AUTOPILOT_SOURCES
   rate_control.cpp
   attitude_control.cpp
   position_control.cpp
+  hover_thrust_estimator.cpp
   landing_detector.cpp
   mission_executor.cpp
   precision_landing.cpp
@@ -23,6 +25,7 @@ set(AUTOPILOT_TESTS
   test/rate_control_test.cpp
   test/attitude_control_test.cpp
   test/position_control_test.cpp
+  test/hover_thrust_estimator_test.cpp
   test/landing_detector_test.cpp
   test/mission_executor_test.cpp
   test/precision_landing_test.cpp
@@ -33,7 +36,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/services.cmake)
 
 hilsim_library(autopilot
   SOURCES ${AUTOPILOT_SOURCES}
-  DEPS hilsim::geo hilsim::sim hilsim::math hilsim::common)
+  DEPS hilsim::geo hilsim::math hilsim::common)
 hilsim_tests(autopilot
   SOURCES ${AUTOPILOT_TESTS}
-  DEPS hilsim::autopilot ${AUTOPILOT_TEST_DEPS})
+  # the flight tests fly the Simulation Engine's vehicles
+  DEPS hilsim::autopilot hilsim::sim ${AUTOPILOT_TEST_DEPS})

@@ -1,28 +1,25 @@
 #pragma once
-// Airframe: what the flight software knows about the vehicle it flies — the
-// rotor geometry in PX4 motor order (quad-X, hexa-X or any planar layout),
-// the motor thrust curve and a rough mass and inertia for the initial hover
-// thrust and the torque scaling of the rate loop.
+// Airframe: what the flight software knows about the vehicle it flies, as a
+// PX4 user configures it (SYS_AUTOSTART selects one) — the rotor layout in
+// PX4 motor order, the motors' thrust scale, the rate loop's inertia scale,
+// the hover thrust and any parameter overrides. It is read from the
+// autopilot's own airframe files (airframes/<id>_<name>.yaml), never from the
+// simulator's model: the vehicle flown may differ from it, as a real one does.
 //
-// Thrust curve, as the simulated ESC/motor has it:
-//   omega = omega_min + (omega_max - omega_min) u,   F = k_F omega^2
+// Thrust curve of an ESC + motor + prop, normalised to full command:
+//   speed s(u) = r + (1 - r) u  (r = idle_speed_ratio),  F(u) = F_max s(u)^2
 // so the command for a wanted rotor thrust F is
-//   u = (sqrt(F / k_F) - omega_min) / (omega_max - omega_min), clamped to [0, 1]
-// (at the reference air density; the hover thrust estimate absorbs the rest).
-//
-// Normalised thrust (as PX4's MPC_THR_HOVER) is the collective thrust as a
-// fraction of all rotors at full command: T_norm = sum F_i / (n F_max).
+//   u = (sqrt(F / F_max) - r) / (1 - r), clamped to [0, 1].
+// Normalised collective thrust (PX4's MPC_THR_HOVER scale) is
+//   T_norm = sum F_i / (n F_max).
 //
 // Units: SI. Thread safety: a value type; const methods are thread-safe.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "math/types.h"
-
-namespace hilsim::sim {
-struct MultirotorParams;
-}
 
 namespace hilsim::autopilot {
 
@@ -34,42 +31,46 @@ struct RotorGeometry {
 
 struct Airframe {
   static constexpr int kMaxRotors = 12;
+  int id = 4001;                       // SYS_AUTOSTART
   std::string name = "x500";
-  std::vector<RotorGeometry> rotors;        // PX4 motor order: rotors[0] is motor 1
-  double mass_kg = 2.064;
-  Vec3 inertia_kg_m2 = Vec3(0.02167, 0.02167, 0.04);  // diagonal, body axes
-  double thrust_coefficient_n_s2 = 8.54858e-6;       // k_F
-  double moment_coefficient_m = 0.016;               // reaction torque per thrust
-  double omega_min_rad_s = 150.0;
-  double omega_max_rad_s = 1000.0;
-  double motor_time_constant_s = 0.02;               // for reference (docs, tuning)
+  std::vector<RotorGeometry> rotors;   // PX4 motor order: rotors[0] is motor 1
+  double rotor_max_thrust_n = 8.55;    // per rotor at full command
+  double idle_speed_ratio = 0.15;      // rotor speed at command 0 / at command 1
+  double moment_coefficient_m = 0.016; // reaction torque per thrust
+  double motor_time_constant_s = 0.02; // for reference (docs, tuning)
+  Vec3 rate_loop_inertia_kg_m2 = Vec3(0.0217, 0.0217, 0.04);  // torque scale of the rate loop
+  double hover_thrust = 0.59;          // MPC_THR_HOVER default (normalised)
+  // PX4-style parameter overrides (name, value), applied over the defaults
+  std::vector<std::pair<std::string, double>> parameters;
+  std::string source;                  // file it was read from (messages)
 
   int rotor_count() const { return static_cast<int>(rotors.size()); }
   // per rotor thrust at u = 0 and u = 1 (N)
   double rotor_thrust_min_n() const;
-  double rotor_thrust_max_n() const;
+  double rotor_thrust_max_n() const { return rotor_max_thrust_n; }
   // u in [0, 1] for a rotor thrust (N), and back
   double command_from_thrust(double thrust_n) const;
   double thrust_from_command(double u) const;
   // collective thrust at full command on all rotors (N, along -z body)
   double max_collective_thrust_n() const;
-  // normalised hover thrust estimate (PX4 MPC_THR_HOVER) from mass and thrust curve
-  double hover_thrust_normalised(double gravity_m_s2 = kStandardGravity) const;
-  // hover throttle command u of one rotor
-  double hover_command(double gravity_m_s2 = kStandardGravity) const;
+  // the rotor command u that gives the normalised collective thrust t
+  double command_for_normalised_thrust(double t) const;
 
-  // throws std::invalid_argument naming the bad field
+  // throws std::invalid_argument naming the airframe and the bad field
   void validate() const;
 
-  // the PX4 quad-X (x500) and hexa-X layouts with x500 motors
-  static Airframe quad_x(double arm_m = 0.246, double mass_kg = 2.064);
-  static Airframe hexa_x(double arm_m = 0.275, double mass_kg = 2.5);
+  // built-in layouts with x500 motors: the PX4 quad-X (x500) and hexa-X
+  static Airframe quad_x(double arm_m = 0.246);
+  static Airframe hexa_x(double arm_m = 0.275);
 };
 
-// the airframe of a simulated multirotor (geometry, motors, mass, inertia)
-Airframe airframe_from_multirotor(const sim::MultirotorParams& params);
-// from a model preset name or path (sim::find_model_preset search rules);
-// throws ConfigError for a missing or bad preset or one that is not a multirotor
-Airframe load_airframe(const std::string& preset_name_or_path);
+// The autopilot's airframe directories: $HILSIM_AIRFRAME_PATH (colon list),
+// then the shipped ones (data_dirs("airframes")).
+std::vector<std::string> default_airframe_search_path();
+// An airframe by SYS_AUTOSTART id ("4001"), name ("x500"), file stem
+// ("4001_x500") or path to a .yaml file; throws ConfigError naming the file,
+// line and key of a bad file, or what was searched for a missing one.
+Airframe load_airframe(const std::string& id_name_or_path,
+                       const std::vector<std::string>& search_dirs = default_airframe_search_path());
 
 }  // namespace hilsim::autopilot

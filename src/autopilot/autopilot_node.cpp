@@ -112,12 +112,15 @@ std::unique_ptr<io::Endpoint> open_endpoint(io::Reactor& reactor, const std::str
 }  // namespace
 
 std::string node_usage() {
-  return "usage: hilsim-autopilot [-i N] [--model NAME|FILE] [--hil SPEC | --hitl SPEC] [--mode MODE]\n"
+  return "usage: hilsim-autopilot [-i N] [--airframe ID|NAME|FILE] [--hil SPEC | --hitl SPEC] [--mode MODE]\n"
          "                        [--gcs SPEC|none] [--offboard SPEC|none] [--params FILE|none]\n"
          "                        [--timing-log DIR] [--name NAME] [--cpu-cap PCT] [--rate HZ] [--quiet]\n"
          "  -i, --instance N      PX4 instance: sysid N+1, ports 4560+N, 18570+N, 14580+N (default 0)\n"
          "  --sysid ID            MAVLink system id (default N+1)\n"
-         "  --model NAME          airframe preset (x500, iris, hexa) or YAML path (default x500)\n"
+         "  --airframe AF         the autopilot's airframe, as PX4's SYS_AUTOSTART: an id (4001 x500,\n"
+         "                        10016 iris, 6001 hexa), a name, or a YAML file (default x500); the\n"
+         "                        airframe files are the autopilot's own (share/hilsim/airframes), not\n"
+         "                        the simulator's models. --model is an older name for it\n"
          "  --hil SPEC            simulator link (default tcp:127.0.0.1:4560+N); udp-server:127.0.0.1:4560+N\n"
          "                        for a simulator that sends first (PX4's -u, hilsim's px4-sitl-udp)\n"
          "  --hitl SPEC           a board's serial link to the simulator, e.g. serial:/dev/ttyACM0:921600;\n"
@@ -153,7 +156,7 @@ NodeOptions parse_node_options(int argc, const char* const* argv, bool* help) {
       o.instance = parse_int(arg, value(), 0, 253);
     } else if (arg == "--sysid") {
       o.sysid = parse_int(arg, value(), 1, 254);
-    } else if (arg == "--model") {
+    } else if (arg == "--airframe" || arg == "--model") {
       o.model = value();
     } else if (arg == "--hil") {
       o.hil = value();

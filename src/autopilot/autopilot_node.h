@@ -52,7 +52,7 @@ namespace hilsim::autopilot {
 struct NodeOptions {
   int instance = 0;               // -i N
   int sysid = -1;                 // -1: N + 1
-  std::string model = "x500";     // airframe preset (models/)
+  std::string model = "x500";     // airframe: SYS_AUTOSTART id, name or file (airframes/)
   HilMode mode = HilMode::kLockstep;
   bool mode_given = false;        // --mode given (else from --hil / --hitl)
   std::string hil;                // endpoint spec; empty: tcp:127.0.0.1:4560+N

@@ -6,12 +6,14 @@
 
 #include "autopilot/attitude_control.h"
 #include "autopilot/estimator.h"
+#include "autopilot/hover_thrust_estimator.h"
 #include "autopilot/landing_detector.h"
 #include "autopilot/mission_executor.h"
 #include "autopilot/mixer.h"
 #include "autopilot/position_control.h"
 #include "autopilot/precision_landing.h"
 #include "autopilot/rate_control.h"
+#include "common/config.h"
 #include "math/rotation.h"
 
 namespace hilsim::autopilot {
@@ -88,6 +90,7 @@ struct FlightController::Impl {
     double tilt_land_rad = 12.0 * kDegToRad;
     double hover_thrust = 0.5;
     bool use_hover_estimator = true;
+    HoverThrustEstimatorParams hte;
     double land_speed = 0.7, land_alt1 = 10.0, land_alt2 = 5.0, land_alt3 = 1.0, land_crawl = 0.3;
     double takeoff_speed = 1.5, takeoff_ramp_s = 1.0;
     double vel_manual = 10.0, man_tilt_rad = 35.0 * kDegToRad, man_yaw_rate = 150.0 * kDegToRad, hold_dz = 0.1;
@@ -124,6 +127,13 @@ struct FlightController::Impl {
   explicit Impl(const FlightControllerConfig& cfg)
       : config(cfg), airframe(cfg.airframe), mixer(cfg.airframe), estimator({}, cfg.magnetic_decimal_year) {
     declare_parameters();
+    // the airframe file's overrides, then the user's parameter file
+    for (const auto& [name, value] : airframe.parameters) {
+      std::string error;
+      if (!params.set(name, value, &error)) {
+        throw ConfigError("airframe '" + airframe.name + "' (" + airframe.source + "): " + error);
+      }
+    }
     params.on_change([this](const Parameter& p) { on_parameter_changed(p); });
     if (!config.parameter_file.empty()) params.load_file(config.parameter_file);
     apply_parameters();
@@ -283,10 +293,12 @@ struct FlightController::Impl {
   double yaw_sp = 0.0;
   double yaw_rate_ff = 0.0;
   double hover_thrust = 0.5;
+  HoverThrustEstimator hover_estimator;
   Vec3 a_filtered = Vec3::Zero();
   Quat q_sp = Quat::Identity();
   Vec3 rate_sp = Vec3::Zero();
   double thrust_sp = 0.0;
+  double thrust_sp_prev = 0.0;  // the thrust that made this cycle's acceleration
   Vec3 pos_sp = Vec3::Zero(), vel_sp = Vec3::Zero();
 };
 
@@ -342,9 +354,15 @@ void FlightController::Impl::declare_parameters() {
   real("MPC_ACC_DOWN_MAX", 3.0, 2.0, 15.0, "downward acceleration limit (m/s^2)");
   real("MPC_TILTMAX_AIR", 45.0, 20.0, 89.0, "max tilt in flight (deg)");
   real("MPC_TILTMAX_LND", 12.0, 10.0, 89.0, "max tilt on takeoff and landing (deg)");
-  real("MPC_THR_HOVER", std::round(airframe.hover_thrust_normalised() * 100.0) / 100.0, 0.1, 0.9,
-       "hover thrust (normalised; default from the airframe)");
+  integer("SYS_AUTOSTART", airframe.id, 0, 9999999, "airframe id (informational: the airframe is chosen at start)");
+  real("MPC_THR_HOVER", airframe.hover_thrust, 0.1, 0.9, "hover thrust (normalised; default from the airframe)");
   integer("MPC_USE_HTE", 1, 0, 1, "use the hover thrust estimator");
+  real("HTE_HT_NOISE", 0.0036, 0.0001, 1.0, "hover thrust process noise (1/sqrt(s))");
+  real("HTE_HT_ERR_INIT", 0.1, 0.0, 1.0, "hover thrust initial error (1 sigma)");
+  real("HTE_ACC_GATE", 3.0, 1.0, 10.0, "hover thrust estimator acceleration gate (sigma)");
+  real("HTE_THR_RANGE", 0.2, 0.0, 0.4, "hover thrust kept within MPC_THR_HOVER +/- this");
+  real("HTE_VXY_THR", 10.0, 1.0, 20.0, "no hover thrust update above this horizontal speed (m/s)");
+  real("HTE_VZ_THR", 2.0, 1.0, 10.0, "no hover thrust update above this vertical speed (m/s)");
   real("MPC_THR_MIN", 0.12, 0.05, 1.0, "min collective thrust in flight (normalised)");
   real("MPC_THR_MAX", 1.0, 0.0, 1.0, "max collective thrust (normalised)");
   real("MPC_LAND_SPEED", 0.7, 0.6, 2.0, "landing descent speed (m/s)");
@@ -450,6 +468,13 @@ void FlightController::Impl::apply_parameters() {
   s.tilt_land_rad = g("MPC_TILTMAX_LND") * kDegToRad;
   s.hover_thrust = g("MPC_THR_HOVER");
   s.use_hover_estimator = params.get("MPC_USE_HTE") != 0.0f;
+  s.hte.hover_thrust = s.hover_thrust;
+  s.hte.process_noise = g("HTE_HT_NOISE");
+  s.hte.initial_error = g("HTE_HT_ERR_INIT");
+  s.hte.gate_sigma = g("HTE_ACC_GATE");
+  s.hte.range = g("HTE_THR_RANGE");
+  s.hte.max_horizontal_speed_m_s = g("HTE_VXY_THR");
+  s.hte.max_vertical_speed_m_s = g("HTE_VZ_THR");
   s.land_speed = g("MPC_LAND_SPEED");
   s.land_alt1 = g("MPC_LAND_ALT1");
   s.land_alt2 = g("MPC_LAND_ALT2");
@@ -523,6 +548,7 @@ void FlightController::Impl::apply_parameters() {
   ep.gps_reset_timeout_s = g("EKF2_GPS_RST_T");
   estimator.set_params(ep);
 
+  hover_estimator.set_params(s.hte);
   if (!s.use_hover_estimator) hover_thrust = s.hover_thrust;
 }
 
@@ -1046,20 +1072,21 @@ void FlightController::Impl::control(const Demand& demand, double dt) {
   }
   thrust_sp = thrust;
 
-  // hover thrust estimate: vertical thrust over the vertical acceleration it gives
-  if (s.use_hover_estimator && !landed && !takeoff_in_progress && std::abs(a_filtered.z()) < 1.0 &&
-      std::abs(v.z()) < 1.0 && touchdown_ramp >= 1.0) {
-    const double vertical = thrust * q.toRotationMatrix()(2, 2);
-    const double measured = vertical * kStandardGravity / std::max(kStandardGravity - a_filtered.z(), 1.0);
-    const double k = dt / (3.0 + dt);
-    hover_thrust = std::clamp(hover_thrust + k * (measured - hover_thrust), 0.1, 0.9);
+  // hover thrust estimate (PX4's mc_hover_thrust_estimator): in the air, not
+  // while taking off or touching down, from the thrust's vertical part and the
+  // vertical acceleration it gave
+  if (s.use_hover_estimator && !landed && !takeoff_in_progress && touchdown_ramp >= 1.0) {
+    const double vertical = thrust_sp_prev * q.toRotationMatrix()(2, 2);
+    hover_estimator.update(vertical, estimator.a_ned_m_s2().z(), v.z(), std::hypot(v.x(), v.y()), dt);
+    hover_thrust = hover_estimator.hover_thrust();
   }
+  thrust_sp_prev = thrust;
   position_control.set_hover_thrust(hover_thrust);
 
   // attitude and rate loops, mixer
   rate_sp = attitude_control.update(q, q_sp, demand.sp.yaw_rate_rad_s);
   const Vec3 alpha_sp = rate_control.update(rate_sp, omega, dt, integrate);
-  const Vec3& j = airframe.inertia_kg_m2;
+  const Vec3& j = airframe.rate_loop_inertia_kg_m2;
   const Vec3 j_omega = j.cwiseProduct(omega);
   const Vec3 torque = j.cwiseProduct(alpha_sp) + omega.cross(j_omega);
   const MixerResult mix = mixer.mix(torque, thrust * airframe.max_collective_thrust_n(), outputs);
@@ -1138,6 +1165,7 @@ void FlightController::Impl::fill_status() {
   status.attitude_setpoint = q_sp;
   status.rate_setpoint_body_rad_s = rate_sp;
   status.thrust_setpoint = thrust_sp;
+  status.hover_thrust = hover_thrust;
   status.landing_target_valid = target_filter.valid(t_s, 1.0);
   status.landing_target_ned_m = target_filter.position_ned_m();
 }

@@ -163,12 +163,13 @@ struct Status {
   Quat attitude_setpoint = Quat::Identity();
   Vec3 rate_setpoint_body_rad_s = Vec3::Zero();
   double thrust_setpoint = 0.0;       // normalised collective [0, 1]
+  double hover_thrust = 0.0;          // in use: MPC_THR_HOVER or the hover thrust estimate
   bool landing_target_valid = false;
   Vec3 landing_target_ned_m = Vec3::Zero();
 };
 
 struct FlightControllerConfig {
-  Airframe airframe = Airframe::quad_x();  // geometry (mixer), thrust curve, mass (hover estimate)
+  Airframe airframe = Airframe::quad_x();  // geometry (mixer), thrust curve, hover thrust, overrides
   // decimal year for the magnetic declination (World Magnetic Model); no wall clock in here
   double magnetic_decimal_year = 2026.0;
   // optional "NAME VALUE" file applied over the defaults at construction

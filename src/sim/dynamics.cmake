@@ -16,7 +16,4 @@ list(APPEND SIM_TESTS
   test/rover_test.cpp
   test/model_preset_test.cpp
   test/c_model_test.cpp)
-# where load_model() finds the shipped presets by name
-set_source_files_properties(model_preset.cpp PROPERTIES
-  COMPILE_DEFINITIONS "HILSIM_PRESET_DIR=\"${PROJECT_SOURCE_DIR}/models/presets\"")
 # models/CMakeLists.txt gives sim_test the path of the example C model

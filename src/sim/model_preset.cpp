@@ -6,11 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/data_dirs.h"
 #include "sim/c_model.h"
-
-#ifndef HILSIM_PRESET_DIR
-#define HILSIM_PRESET_DIR ""
-#endif
 
 namespace hilsim::sim {
 namespace {
@@ -77,8 +74,7 @@ std::vector<std::string> default_model_search_path() {
       if (!dir.empty()) dirs.push_back(dir);
     }
   }
-  const std::string builtin = HILSIM_PRESET_DIR;
-  if (!builtin.empty()) dirs.push_back(builtin);
+  for (const std::string& dir : data_dirs("presets")) dirs.push_back(dir);
   return dirs;
 }
 

@@ -9,7 +9,9 @@
 // contains '/' or ends in ".yaml" / ".yml", is a path. Otherwise it is a
 // name looked up as NAME.yaml in the search path: the directories of the
 // environment variable HILSIM_MODEL_PATH (':'-separated, searched first),
-// then the source tree's models/presets (compile definition HILSIM_PRESET_DIR).
+// then the shipped presets, data_dirs("presets") (common/data_dirs.h: the
+// install prefix's share/hilsim/presets, or the build tree's link to
+// models/presets).
 //
 // Errors: hilsim::ConfigError with "file:line:col: key 'a.b': expected ..."
 // naming the file, the key and the allowed range; a missing preset names the

@@ -11,7 +11,9 @@
 
 #include "autopilot/flight_controller.h"
 #include "common/time.h"
+#include "common/config.h"
 #include "sim/model_preset.h"
+#include "sim/multirotor.h"
 #include "sim/vehicle.h"
 
 namespace hilsim::autopilot::testing {
@@ -31,8 +33,19 @@ inline GpsInput gps_input(const sim::GpsSample& gps, std::uint64_t t_us) {
   return g;
 }
 
+// How the simulated vehicle differs from what the autopilot's airframe file
+// says (a real vehicle never matches its configuration exactly).
+struct ModelMismatch {
+  double mass_scale = 1.0;
+  Vec3 inertia_scale = Vec3::Ones();
+  double thrust_coefficient_scale = 1.0;
+  double motor_time_constant_scale = 1.0;
+};
+
 struct FlightHarnessOptions {
-  std::string model = "x500";
+  std::string model = "x500";      // the simulated preset (models/presets)
+  std::string airframe;            // the autopilot's airframe (airframes/); empty: same name as model
+  ModelMismatch mismatch;
   double sim_rate_hz = 250.0;
   std::uint64_t seed = 7;
   Vec3 wind_mean_ned_m_s = Vec3::Zero();
@@ -70,9 +83,18 @@ class FlightHarness {
       setup.sensors.gps.horizontal_gm_stddev_m = 0.0;
       setup.sensors.gps.vertical_gm_stddev_m = 0.0;
     }
-    vehicle_ = std::make_unique<sim::Vehicle>(sim::load_model(options.model), setup);
+    const std::string preset = std::string(HILSIM_SOURCE_DIR) + "/models/presets/" + options.model + ".yaml";
+    sim::MultirotorParams params = sim::read_multirotor_params(ConfigNode::load_file(preset));
+    const ModelMismatch& m = options.mismatch;
+    params.body.mass_kg *= m.mass_scale;
+    params.body.inertia_body_kg_m2 = m.inertia_scale.asDiagonal() * params.body.inertia_body_kg_m2;
+    params.motor.thrust_coefficient_n_s2 *= m.thrust_coefficient_scale;
+    params.motor.time_constant_up_s *= m.motor_time_constant_scale;
+    params.motor.time_constant_down_s *= m.motor_time_constant_scale;
+    vehicle_ = std::make_unique<sim::Vehicle>(std::make_unique<sim::Multirotor>(params), setup);
     FlightControllerConfig config;
-    config.airframe = load_airframe(options.model);
+    config.airframe = load_airframe(options.airframe.empty() ? options.model : options.airframe,
+                                    {std::string(HILSIM_SOURCE_DIR) + "/airframes"});
     fc_ = std::make_unique<FlightController>(config);
   }
 

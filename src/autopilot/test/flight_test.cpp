@@ -18,6 +18,7 @@
 #include "autopilot/mission_executor.h"
 #include "autopilot/test/flight_harness.h"
 #include "math/rotation.h"
+#include "sim/multirotor.h"
 
 namespace hilsim::autopilot {
 namespace {
@@ -243,6 +244,63 @@ TEST(FlightTest, GpsLossInFlightLandsAndDisarms) {
   EXPECT_TRUE(failsafe);
   std::printf("[gps loss] landed and disarmed at t = %.1f s, %.1f m from where the GPS was lost\n", h.t_s(),
               horizontal(h.truth_p()));
+}
+
+// The autopilot flies what its airframe file describes; the simulated
+// vehicle differs from it (heavier, more or less inertia, weaker props,
+// slower motors). The hover thrust estimator learns the hover thrust and the
+// hold and mission tolerances stay those of the matched vehicle.
+struct MismatchCase {
+  const char* name;
+  testing::ModelMismatch mismatch;
+};
+
+class ModelMismatchTest : public ::testing::TestWithParam<MismatchCase> {};
+
+testing::ModelMismatch mismatch_of(double mass, Vec3 inertia, double thrust, double tau) {
+  testing::ModelMismatch m;
+  m.mass_scale = mass;
+  m.inertia_scale = inertia;
+  m.thrust_coefficient_scale = thrust;
+  m.motor_time_constant_scale = tau;
+  return m;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Matrix, ModelMismatchTest,
+    ::testing::Values(MismatchCase{"matched", mismatch_of(1.0, Vec3::Ones(), 1.0, 1.0)},
+                      MismatchCase{"mass_plus_25pct", mismatch_of(1.25, Vec3::Ones(), 1.0, 1.0)},
+                      MismatchCase{"inertia_plus_30pct", mismatch_of(1.0, Vec3::Constant(1.3), 1.0, 1.0)},
+                      MismatchCase{"inertia_minus_30pct", mismatch_of(1.0, Vec3::Constant(0.7), 1.0, 1.0)},
+                      MismatchCase{"thrust_coefficient_minus_15pct", mismatch_of(1.0, Vec3::Ones(), 0.85, 1.0)},
+                      MismatchCase{"motor_time_constant_x2", mismatch_of(1.0, Vec3::Ones(), 1.0, 2.0)}),
+    [](const ::testing::TestParamInfo<MismatchCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST_P(ModelMismatchTest, HoldsAndFliesTheSquare) {
+  FlightHarnessOptions o = windy(31);
+  o.gps_wander = false;
+  o.mismatch = GetParam().mismatch;
+  FlightHarness h(o);
+  takeoff_to(h, 10.0);
+  h.run_for(10.0);
+  // the true hover thrust of the simulated vehicle (normalised to its full
+  // thrust, which the air density at the hold altitude scales)
+  const auto& mr = dynamic_cast<const sim::Multirotor&>(h.vehicle().model());
+  const double sigma = h.vehicle().environment().atmosphere(h.truth_p()).density_kg_m3 /
+                       mr.params().reference_density_kg_m3;
+  const double true_hover = mr.params().body.mass_kg * kStandardGravity /
+                            (4.0 * sigma * mr.params().motor.thrust_coefficient_n_s2 *
+                             mr.params().motor.omega_max_rad_s * mr.params().motor.omega_max_rad_s);
+  const double max_error = hold_error(h, 20.0);
+  const double learnt = h.fc().status().hover_thrust;
+  std::printf("[mismatch %s] simulated mass %.3f kg, Ixx %.4f kg m^2; hover thrust: airframe %.3f, true %.3f, learnt %.3f; 20 s hold max error %.3f m\n",
+              GetParam().name, mr.params().body.mass_kg, mr.params().body.inertia_body_kg_m2(0, 0), h.fc().parameters().get("MPC_THR_HOVER"), true_hover, learnt, max_error);
+  EXPECT_NEAR(learnt, true_hover, 0.03);
+  EXPECT_LT(max_error, 0.3);
+  ASSERT_TRUE(h.fc().land().accepted());
+  ASSERT_TRUE(h.run_until([&] { return landed_and_disarmed(h); }, 40.0));
+  // then a whole mission on the same vehicle
+  fly_square_mission(h, true);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, GcsMissionInTurbulence,

@@ -14,7 +14,8 @@ TEST(MixerTest, HoverGivesEqualCommands) {
   std::array<double, 16> u{};
   const MixerResult r = mixer.mix(Vec3::Zero(), kHoverThrustN, u);
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(u[i], u[0], 1e-12);
-  EXPECT_NEAR(u[0], Airframe::quad_x().hover_command(), 1e-9);
+  const Airframe a = Airframe::quad_x();
+  EXPECT_NEAR(u[0], a.command_from_thrust(kHoverThrustN / 4.0), 1e-9);
   EXPECT_FALSE(r.saturated());
   for (int i = 4; i < 16; ++i) EXPECT_EQ(u[i], 0.0);
 }

@@ -57,10 +57,12 @@ TEST(ModelPreset, LoadsEachShippedPresetByName) {
   }
 }
 
-TEST(ModelPreset, DefaultSearchPathFindsTheSourceTreePresets) {
+TEST(ModelPreset, DefaultSearchPathFindsTheShippedPresets) {
+  // ctest runs with HILSIM_DATA_DIR at the build tree's share/hilsim, whose
+  // presets entry links to the source tree's models/presets
   const auto dirs = default_model_search_path();
   ASSERT_FALSE(dirs.empty());
-  EXPECT_EQ(fs::path(dirs.back()), fs::path(kPresetDir));
+  EXPECT_TRUE(fs::equivalent(fs::path(dirs.front()), fs::path(kPresetDir))) << dirs.front();
   EXPECT_EQ(load_model("x500")->name(), "x500");
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+// Where hilsim finds the data it ships (vehicle presets, autopilot
+// airframes, scenarios, worlds, web assets, report scripts), so that a build
+// tree and an installed prefix behave alike and no source path is compiled
+// into a program.
+//
+// Roots, in order:
+//   1. each directory of $HILSIM_DATA_DIR (colon-separated), a share/hilsim root
+//   2. <prefix>/share/hilsim, where <prefix> is the parent of the directory the
+//      running program lives in (bin/ when installed; the build tree mirrors
+//      the layout: build/apps/hilsim finds build/share/hilsim, whose entries
+//      link to the source tree)
+// A kind is a subdirectory of a root: "presets", "airframes", "scenarios",
+// "worlds", "tools", "web".
+//
+// Thread safety: reads the environment and /proc/self/exe; call from any thread.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hilsim {
+
+std::vector<std::string> data_roots();
+// root + "/" + kind for every root where that directory exists
+std::vector<std::string> data_dirs(std::string_view kind);
+// the first root/kind/relative_path that is a regular file; empty when none
+std::string find_data_file(std::string_view kind, std::string_view relative_path);
+// "a, b, c" of data_dirs(kind) or of the roots, for error messages
+std::string describe_data_dirs(std::string_view kind);
+
+}  // namespace hilsim
