@@ -74,3 +74,14 @@ foreach(dir models apps bench tools scenarios)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# the library graph as built, for the layering check (tools/check_layers.py)
+cmake_language(DEFER CALL hilsim_write_layers)
+if(HILSIM_BUILD_TESTS)
+  add_test(NAME layers.match_docs
+           COMMAND ${HILSIM_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                   ${PROJECT_BINARY_DIR}/layers.txt ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+  add_test(NAME layers.include_across_fails
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/check_include_roots.sh ${CMAKE_CXX_COMPILER} ${PROJECT_BINARY_DIR})
+  set_tests_properties(layers.match_docs layers.include_across_fails PROPERTIES LABELS layers)
+endif()

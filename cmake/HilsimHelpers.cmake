@@ -16,12 +16,53 @@ elseif(HILSIM_SANITIZE STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 endif()
 
+# Layering is enforced by include roots: each library's folder src/NAME is
+# reachable only as build/include/NAME/NAME (a link), and that root is a
+# PUBLIC include directory of hilsim_NAME alone. So "sim/vehicle.h" resolves
+# only in targets that link hilsim::sim, directly or through a PUBLIC
+# dependency; an include that breaks the layer diagram fails to compile.
+# A second library in the same folder (autopilot_node in src/autopilot)
+# shares the folder's root through its dependency on the folder's library.
+function(hilsim_include_root name)
+  set(root ${PROJECT_BINARY_DIR}/include/${name})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${name} ${root}/${name} SYMBOLIC)
+  set(HILSIM_INCLUDE_ROOT_${name} ${root} PARENT_SCOPE)
+endfunction()
+
 function(hilsim_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(hilsim_${name} STATIC ${ARG_SOURCES})
   add_library(hilsim::${name} ALIAS hilsim_${name})
-  target_include_directories(hilsim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  if(folder STREQUAL name)
+    hilsim_include_root(${name})
+    target_include_directories(hilsim_${name} PUBLIC $<BUILD_INTERFACE:${HILSIM_INCLUDE_ROOT_${name}}>)
+  endif()
   target_link_libraries(hilsim_${name} PUBLIC ${ARG_DEPS} PRIVATE hilsim_warnings ${ARG_PRIVATE_DEPS})
+  set_property(GLOBAL APPEND PROPERTY HILSIM_LIBRARIES ${name})
+endfunction()
+
+# Writes build/layers.txt: "lib: dep dep ..." for every hilsim library, its
+# direct hilsim dependencies as the build has them (checked against
+# docs/architecture.md by tools/check_layers.py, ctest layers.match_docs).
+function(hilsim_write_layers)
+  get_property(libs GLOBAL PROPERTY HILSIM_LIBRARIES)
+  set(text "")
+  foreach(lib ${libs})
+    get_target_property(links hilsim_${lib} LINK_LIBRARIES)
+    set(deps "")
+    foreach(l ${links})
+      if(l MATCHES "^hilsim::(.+)$")
+        list(APPEND deps ${CMAKE_MATCH_1})
+      endif()
+    endforeach()
+    list(SORT deps)
+    list(REMOVE_DUPLICATES deps)
+    list(JOIN deps " " deps_text)
+    string(APPEND text "${lib}: ${deps_text}\n")
+  endforeach()
+  file(WRITE ${PROJECT_BINARY_DIR}/layers.txt "${text}")
 endfunction()
 
 function(hilsim_tests name)

@@ -1,9 +1,10 @@
 # Vehicle models shipped with hilsim: YAML presets (presets/, found by
-# load_model through HILSIM_PRESET_DIR) and an example model compiled from C
+# load_model through data_dirs("presets")) and an example model compiled from C
 # as a shared library implementing src/sim/model_plugin.h.
 function(hilsim_c_model target)
   add_library(${target} SHARED c_quadrotor/quadrotor_model.c)
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # only the plug-in header: the sim library's include root, not the library
+  target_include_directories(${target} PRIVATE ${PROJECT_BINARY_DIR}/include/sim)
   target_link_libraries(${target} PRIVATE hilsim_warnings m)
   set_target_properties(${target} PROPERTIES C_VISIBILITY_PRESET hidden C_STANDARD 11 C_EXTENSIONS OFF)
 endfunction()
