@@ -75,6 +75,22 @@ foreach(dir models apps bench tools scenarios)
   endif()
 endforeach()
 
+# cmake --install BUILD --prefix PREFIX: programs in bin/, the C model
+# plug-in header in include/hilsim/, the example plug-in in lib/hilsim/,
+# shipped data in share/hilsim/ (found at run time relative to bin/, see
+# src/common/data_dirs.h), docs in share/doc/hilsim/
+include(GNUInstallDirs)
+install(TARGETS hilsim hilsim-model hilsim-autopilot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES src/sim/model_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hilsim/sim)
+install(TARGETS hilsim_c_quadrotor LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hilsim)
+install(DIRECTORY models/presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/presets FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY airframes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/airframes FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/scenarios FILES_MATCHING PATTERN "*.yaml")
+install(FILES tools/plot_model_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/tools)
+install(FILES tools/report/hilsim_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/tools/report)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 # the library graph as built, for the layering check (tools/check_layers.py)
 cmake_language(DEFER CALL hilsim_write_layers)
 if(HILSIM_BUILD_TESTS)
@@ -84,4 +100,7 @@ if(HILSIM_BUILD_TESTS)
   add_test(NAME layers.include_across_fails
            COMMAND ${PROJECT_SOURCE_DIR}/tools/check_include_roots.sh ${CMAKE_CXX_COMPILER} ${PROJECT_BINARY_DIR})
   set_tests_properties(layers.match_docs layers.include_across_fails PROPERTIES LABELS layers)
+  add_test(NAME install.runs_from_a_moved_prefix
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.runs_from_a_moved_prefix PROPERTIES LABELS install TIMEOUT 120)
 endif()

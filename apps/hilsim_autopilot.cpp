@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
       std::fputs(hilsim::autopilot::node_usage().c_str(), stdout);
       return 0;
     }
+    if (options.list_airframes) {
+      const std::string list = hilsim::autopilot::airframe_list();
+      std::fputs(list.c_str(), stdout);
+      return list.empty() ? 1 : 0;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hilsim-autopilot: %s\n%s", e.what(), hilsim::autopilot::node_usage().c_str());
     return 2;

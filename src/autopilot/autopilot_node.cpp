@@ -1,5 +1,8 @@
 #include "autopilot/autopilot_node.h"
 
+#include <algorithm>
+#include <filesystem>
+
 #include <sys/stat.h>
 
 #include <cmath>
@@ -111,6 +114,29 @@ std::unique_ptr<io::Endpoint> open_endpoint(io::Reactor& reactor, const std::str
 
 }  // namespace
 
+std::string airframe_list() {
+  namespace fs = std::filesystem;
+  std::string out;
+  std::error_code ec;
+  for (const std::string& dir : default_airframe_search_path()) {
+    std::vector<fs::path> files;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      try {
+        const Airframe a = load_airframe(f.string());
+        out += std::to_string(a.id) + "\t" + a.name + "\t" + std::to_string(a.rotor_count()) + " rotors\t" +
+               f.string() + "\n";
+      } catch (const std::exception& e) {
+        out += "?\t?\t\t" + f.string() + ": " + e.what() + "\n";
+      }
+    }
+  }
+  return out;
+}
+
 std::string node_usage() {
   return "usage: hilsim-autopilot [-i N] [--airframe ID|NAME|FILE] [--hil SPEC | --hitl SPEC] [--mode MODE]\n"
          "                        [--gcs SPEC|none] [--offboard SPEC|none] [--params FILE|none]\n"
@@ -137,6 +163,7 @@ std::string node_usage() {
          "  --name NAME           vehicle name in the timing log (default vehicle<N>)\n"
          "  --cpu-cap PCT         give the control loop PCT % of a CPU: hold each output back by\n"
          "                        compute_time * (100/PCT - 1), emulating a slower board\n"
+         "  --list-airframes      print the airframes found (SYS_AUTOSTART, name, file) and exit\n"
          "  --quiet               no state-change lines on stderr\n";
 }
 
@@ -152,6 +179,8 @@ NodeOptions parse_node_options(int argc, const char* const* argv, bool* help) {
     };
     if (arg == "-h" || arg == "--help") {
       if (help) *help = true;
+    } else if (arg == "--list-airframes") {
+      o.list_airframes = true;
     } else if (arg == "-i" || arg == "--instance") {
       o.instance = parse_int(arg, value(), 0, 253);
     } else if (arg == "--sysid") {

@@ -66,7 +66,12 @@ struct NodeOptions {
   double cpu_cap_pct = 100.0;
   double rate_hz = 250.0;         // control loop rate outside lockstep
   bool quiet = false;             // no state-change log lines
+  bool list_airframes = false;    // --list-airframes: print them and exit
 };
+
+// "ID  NAME  FILE" for every airframe file in the search path, one a line;
+// a bad file is listed with its error
+std::string airframe_list();
 
 // Parses the command line (argv[0] is the program). Throws
 // std::invalid_argument naming the option and what is wrong with it.
