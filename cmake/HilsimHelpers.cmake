@@ -73,10 +73,11 @@ function(hilsim_tests name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  add_executable(${name}_test ${ARG_SOURCES})
+  add_executable(${name}_test ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/test_data_dir.cpp)
   target_link_libraries(${name}_test PRIVATE ${ARG_DEPS} hilsim_warnings GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name}_test PRIVATE
-    HILSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HILSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    HILSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HILSIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    HILSIM_BUILD_DATA_DIR="${HILSIM_BUILD_DATA_DIR}")
   gtest_discover_tests(${name}_test DISCOVERY_MODE PRE_TEST
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${name} ENVIRONMENT "HILSIM_DATA_DIR=${HILSIM_BUILD_DATA_DIR}"
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})

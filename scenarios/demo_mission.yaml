@@ -15,6 +15,6 @@ vehicles:
     count: 3
     formation: {shape: line, spacing_m: 8}
     companion: none
-    link: {kind: px4-sitl, timeout_s: 2.0}
+    link: {kind: px4-sitl, timeout_s: 2.0, route_mavlink: true}  # the autopilots run with --gcs none
 ground_stations:
   - udp:127.0.0.1:14550

@@ -1,7 +1,9 @@
 # One x500 flown by an unmodified PX4 SITL build (or hilsim-autopilot -i 0).
 #   hilsim run scenarios/x500_px4_sitl.yaml
 #   PX4_SIM_MODEL=none_iris make px4_sitl_default   # or: px4 -i 0 with PX4_SYS_AUTOSTART=10016
-# PX4 connects to TCP 4560; QGroundControl listens on UDP 14550.
+# PX4 connects to TCP 4560; QGroundControl listens on UDP 14550 and hears PX4
+# itself (PX4's own MAVLink, UDP 18570 -> 14550): hilsim does not relay the
+# simulator link (route_mavlink is off for PX4 SITL).
 scenario:
   name: x500-px4-sitl
   origin: {lat_deg: 47.397742, lon_deg: 8.545594, alt_m: 488.0}

@@ -16,7 +16,7 @@ scenario: {name: mission-test, sim_rate_hz: 250, sync: lockstep, speed: 3, seed:
 environment: {wind: {mean_ned_m_s: [2.0, 0.0, 0.0]}}
 vehicles:
   - {name: uav, model: x500, count: $n, formation: {shape: line, spacing_m: 8}, companion: none,
-     link: {kind: px4-sitl, port: $base, timeout_s: 2.0}}
+     link: {kind: px4-sitl, port: $base, timeout_s: 2.0, route_mavlink: true}}
 ground_stations: [udp:127.0.0.1:$gcs_port]
 YAML
 node "$root/tools/gcs/mission_gcs.js" --port "$gcs_port" --vehicles "$(seq -s, 1 "$n")" --timeout 150 \

@@ -14,15 +14,26 @@ namespace hilsim::autopilot {
 
 namespace fs = std::filesystem;
 
-double Airframe::rotor_thrust_min_n() const { return rotor_max_thrust_n * idle_speed_ratio * idle_speed_ratio; }
+double Airframe::rotor_thrust_min_n() const { return thrust_from_command(0.0); }
 
 double Airframe::command_from_thrust(double thrust_n) const {
-  const double speed = std::sqrt(std::max(thrust_n, 0.0) / rotor_max_thrust_n);
-  return std::clamp((speed - idle_speed_ratio) / (1.0 - idle_speed_ratio), 0.0, 1.0);
+  const double t = std::max(thrust_n, 0.0) / rotor_max_thrust_n;
+  if (thrust_model_factor >= 0.0) {
+    // (1 - f) u + f u^2 = t
+    const double f = thrust_model_factor;
+    const double u = f < 1e-9 ? t : (-(1.0 - f) + std::sqrt((1.0 - f) * (1.0 - f) + 4.0 * f * t)) / (2.0 * f);
+    return std::clamp(u, 0.0, 1.0);
+  }
+  return std::clamp((std::sqrt(t) - idle_speed_ratio) / (1.0 - idle_speed_ratio), 0.0, 1.0);
 }
 
 double Airframe::thrust_from_command(double u) const {
-  const double speed = idle_speed_ratio + (1.0 - idle_speed_ratio) * std::clamp(u, 0.0, 1.0);
+  u = std::clamp(u, 0.0, 1.0);
+  if (thrust_model_factor >= 0.0) {
+    const double f = thrust_model_factor;
+    return rotor_max_thrust_n * std::max((1.0 - f) * u + f * u * u, idle_speed_ratio * idle_speed_ratio);
+  }
+  const double speed = idle_speed_ratio + (1.0 - idle_speed_ratio) * u;
   return rotor_max_thrust_n * speed * speed;
 }
 
@@ -125,9 +136,10 @@ Airframe read_airframe(const ConfigNode& root) {
     a.rotors.push_back(g);
   }
   const ConfigNode motors = af.required("motors");
-  motors.expect_keys({"max_thrust_n", "idle_speed_ratio", "moment_coefficient_m", "time_constant_s"});
+  motors.expect_keys({"max_thrust_n", "idle_speed_ratio", "thrust_model_factor", "moment_coefficient_m", "time_constant_s"});
   a.rotor_max_thrust_n = motors.require_double("max_thrust_n", 0.01, 1e4);
   a.idle_speed_ratio = motors.get_double("idle_speed_ratio", a.idle_speed_ratio, 0.0, 0.89);
+  if (motors.has("thrust_model_factor")) a.thrust_model_factor = motors.get_double("thrust_model_factor", 0.0, 0.0, 1.0);
   a.moment_coefficient_m = motors.get_double("moment_coefficient_m", a.moment_coefficient_m, 0.0, 1.0);
   a.motor_time_constant_s = motors.get_double("time_constant_s", a.motor_time_constant_s, 0.0, 1.0);
   a.rate_loop_inertia_kg_m2 = vec3(af.required("rate_loop_inertia_kg_m2"), 1e-6, 1e3);

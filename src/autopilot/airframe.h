@@ -6,10 +6,12 @@
 // autopilot's own airframe files (airframes/<id>_<name>.yaml), never from the
 // simulator's model: the vehicle flown may differ from it, as a real one does.
 //
-// Thrust curve of an ESC + motor + prop, normalised to full command:
-//   speed s(u) = r + (1 - r) u  (r = idle_speed_ratio),  F(u) = F_max s(u)^2
-// so the command for a wanted rotor thrust F is
-//   u = (sqrt(F / F_max) - r) / (1 - r), clamped to [0, 1].
+// Thrust curve of an ESC + motor + prop, normalised to full command: either
+//   speed linear in the command: s(u) = r + (1 - r) u (r = idle_speed_ratio),
+//   F(u) = F_max s(u)^2, so u = (sqrt(F / F_max) - r) / (1 - r);
+// or, with a thrust model factor f in [0, 1] (PX4's THR_MDL_FAC),
+//   F(u) = F_max ((1 - f) u + f u^2), solved for u;
+// u clamped to [0, 1] either way.
 // Normalised collective thrust (PX4's MPC_THR_HOVER scale) is
 //   T_norm = sum F_i / (n F_max).
 //
@@ -36,6 +38,7 @@ struct Airframe {
   std::vector<RotorGeometry> rotors;   // PX4 motor order: rotors[0] is motor 1
   double rotor_max_thrust_n = 8.55;    // per rotor at full command
   double idle_speed_ratio = 0.15;      // rotor speed at command 0 / at command 1
+  double thrust_model_factor = -1.0;   // THR_MDL_FAC in [0, 1]; negative: the speed-linear law
   double moment_coefficient_m = 0.016; // reaction torque per thrust
   double motor_time_constant_s = 0.02; // for reference (docs, tuning)
   Vec3 rate_loop_inertia_kg_m2 = Vec3(0.0217, 0.0217, 0.04);  // torque scale of the rate loop

@@ -101,6 +101,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   for (const std::string& spec : scenario_.endpoints) gs_->add_endpoint(spec);
   for (auto& shard : shards_)
     for (VehicleSession* s : shard->sessions()) {
+      // PX4 SITL serves its own MAVLink: the router stays out of its way
+      if (!s->config().link.route_mavlink) continue;
       // an autopilot hears ground stations and companions, not the other
       // vehicles' telemetry (as each PX4 instance's own links)
       for (const auto& other : sessions_)

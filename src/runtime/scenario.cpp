@@ -19,7 +19,8 @@ SyncMode parse_sync(const ConfigNode& node, const std::string& key, SyncMode fal
 AutopilotLink parse_link(const ConfigNode& node) {
   AutopilotLink link;
   if (!node.defined()) return link;
-  node.expect_keys({"kind", "host", "port", "device", "baud", "rate_hz", "ground_truth", "timeout_s", "warmup_period_s"});
+  node.expect_keys({"kind", "host", "port", "device", "baud", "rate_hz", "ground_truth", "timeout_s", "warmup_period_s",
+                    "route_mavlink"});
   const std::string kind =
       node.get_choice("kind", "px4-sitl", {"none", "px4-sitl", "px4-sitl-udp", "px4-hitl", "ardupilot-json"});
   if (kind == "none") link.kind = LinkKind::kNone;
@@ -36,6 +37,9 @@ AutopilotLink parse_link(const ConfigNode& node) {
   link.send_ground_truth = node.get_bool("ground_truth", link.kind != LinkKind::kPx4HitlSerial);
   link.timeout_s = node.get_double("timeout_s", link.timeout_s, 0.001, 60);
   link.warmup_period_s = node.get_double("warmup_period_s", link.warmup_period_s, 0.0001, 1);
+  link.route_mavlink = node.get_bool("route_mavlink", link.kind == LinkKind::kPx4HitlSerial);
+  if (link.route_mavlink && link.kind == LinkKind::kArduPilotJson)
+    node["route_mavlink"].fail("an ArduPilot JSON physics link carries no MAVLink to route");
   if (link.kind == LinkKind::kPx4HitlSerial && link.device.empty())
     node.fail("a px4-hitl link needs 'device' (e.g. /dev/ttyACM0)");
   if (link.kind == LinkKind::kPx4HitlSerial && link.send_ground_truth)

@@ -47,6 +47,14 @@ struct AutopilotLink {
   bool send_ground_truth = true;  // HIL_STATE_QUATERNION when asked (never in HITL)
   double timeout_s = 1.0;     // lockstep wait before a stall is declared
   double warmup_period_s = 0.02;  // lockstep: sensor period before the first actuator message
+  // MAVLink other than the HIL messages on this link goes through the Data
+  // Router (to ground stations and the companion). Off by default for PX4
+  // SITL: PX4 serves its own MAVLink ports (UDP 18570+N -> 14550, 14580+N ->
+  // 14540+N) and ignores anything else on its simulator link, so relaying
+  // would only give a ground station a second, dead address for the vehicle.
+  // On by default for HITL, where the board's one serial link carries all
+  // its MAVLink and the router is the path (the paper's Data Router).
+  bool route_mavlink = false;
 };
 
 struct VehicleConfig {

@@ -196,6 +196,10 @@ void VehicleSession::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
     }
     return;
   }
+  if (!config_.link.route_mavlink) {
+    ++stats_.not_routed;
+    return;
+  }
   if (router_link_.post(f, rx_ns)) ++stats_.to_router;
 }
 

@@ -70,6 +70,7 @@ struct SessionStats {
   std::uint64_t stalls = 0, recoveries = 0, connects = 0, disconnects = 0;
   std::uint64_t to_router = 0;          // frames handed to the Data Router
   std::uint64_t from_router = 0;        // frames the router sent to the autopilot
+  std::uint64_t not_routed = 0;         // other MAVLink on a link that is not routed (route_mavlink off)
   std::uint64_t send_failures = 0;      // the link refused a sensor frame
   std::uint64_t invalid_packets = 0;    // servo packets that did not parse
   std::uint64_t period_overruns = 0;    // simulator-driven ticks that came late by > 1 period

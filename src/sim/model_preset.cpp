@@ -111,7 +111,7 @@ MultirotorParams read_multirotor_params(const ConfigNode& root) {
   // motor constants shared by all rotors
   const ConfigNode motor = root.required("motor");
   motor.expect_keys({"thrust_coefficient_n_s2", "moment_coefficient_m", "omega_min_rad_s", "omega_max_rad_s",
-                     "time_constant_up_s", "time_constant_down_s", "rotor_drag_coefficient"});
+                     "time_constant_up_s", "time_constant_down_s", "rotor_drag_coefficient", "thrust_model_factor"});
   MotorParams& m = p.motor;
   m.thrust_coefficient_n_s2 = motor.require_double("thrust_coefficient_n_s2", 1e-12, 1.0);
   m.moment_coefficient_m = motor.get_double("moment_coefficient_m", m.moment_coefficient_m, 0.0, 1.0);
@@ -125,6 +125,9 @@ MultirotorParams read_multirotor_params(const ConfigNode& root) {
   m.time_constant_up_s = motor.get_double("time_constant_up_s", m.time_constant_up_s, 1e-4, 10.0);
   m.time_constant_down_s = motor.get_double("time_constant_down_s", m.time_constant_down_s, 1e-4, 10.0);
   m.rotor_drag_coefficient = motor.get_double("rotor_drag_coefficient", m.rotor_drag_coefficient, 0.0, 1.0);
+  if (motor.has("thrust_model_factor")) {
+    m.thrust_model_factor = motor.get_double("thrust_model_factor", 0.0, 0.0, 1.0);
+  }
 
   // rotors in actuator channel order
   const ConfigNode rotors = root.required("rotors");

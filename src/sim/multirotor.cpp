@@ -78,6 +78,10 @@ double Multirotor::commanded_omega_rad_s(double u, bool armed) const {
   if (!std::isfinite(u)) u = 0.0;
   u = std::clamp(u, 0.0, 1.0);
   const MotorParams& m = params_.motor;
+  if (m.thrust_model_factor >= 0.0) {
+    const double f = m.thrust_model_factor;
+    return std::max(m.omega_min_rad_s, m.omega_max_rad_s * std::sqrt((1.0 - f) * u + f * u * u));
+  }
   return m.omega_min_rad_s + (m.omega_max_rad_s - m.omega_min_rad_s) * u;
 }
 

@@ -4,6 +4,7 @@
 //
 // Per rotor i (position r_i and thrust axis a_i in body FRD, spin s_i):
 //   speed command   ω_cmd = ω_min + (ω_max - ω_min) u_i   when armed, u_i in [0, 1]
+//                   (or thrust-linearised, see MotorParams::thrust_model_factor)
 //                   ω_cmd = 0                              when disarmed
 //     (armed with u_i = 0 idles at ω_min, as an ESC does; PX4 sends all
 //     zeros unless armed and about 0.001 at armed idle. A non-finite u_i is
@@ -72,6 +73,12 @@ struct MotorParams {
   double time_constant_up_s = 0.0125;
   double time_constant_down_s = 0.025;
   double rotor_drag_coefficient = 8.06e-5;      // c_rd: N per (rad/s · m/s)
+  // ESC command law. Negative (default): speed linear in the command,
+  // ω = ω_min + (ω_max − ω_min) u. In [0, 1]: thrust-linearising ESC with
+  // PX4's THR_MDL_FAC form, F/F_max = (1 − f) u + f u², i.e.
+  // ω = max(ω_min, ω_max sqrt((1 − f) u + f u²)) — f = 0 is thrust linear in
+  // the command, as jMAVSim's and PX4's none_iris airframe assume.
+  double thrust_model_factor = -1.0;
 };
 
 struct BodyDragParams {

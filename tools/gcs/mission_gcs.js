@@ -7,7 +7,10 @@
 // has landed and disarmed. Prints one JSON line per vehicle and a summary.
 //
 //   node mission_gcs.js [--port 14550] [--vehicles 1,2,3] [--side 20] [--alt 10]
-//                       [--timeout 120] [--land rtl|land]
+//                       [--timeout 120] [--land rtl|land] [--reply last|first|all]
+// --reply: whom it answers. last (default): the address it heard last;
+// first: only the first address it ever heard (pymavlink's udpin, many
+// scripts); all: every address it has heard (QGroundControl).
 // Exit code 0 when every vehicle completed its mission.
 const dgram = require('dgram');
 const path = require('path');
@@ -32,13 +35,24 @@ const alt = Number(opt('alt', 10));
 const timeoutS = Number(opt('timeout', 120));
 const landMode = opt('land', 'rtl');
 
+const replyTo = opt('reply', 'last');
+if (!['last', 'first', 'all'].includes(replyTo)) {
+  console.error(`mission_gcs: --reply must be last, first or all, not '${replyTo}'`);
+  process.exit(2);
+}
 const sock = dgram.createSocket('udp4');
-let peer = null;  // hilsim's router endpoint, learned from what it sends
+let peer = null;  // the address it answers (last / first)
+const peers = new Map();  // every address heard (all)
 const protocol = new mavlink.MavLinkProtocolV2(255, 190);
 let seq = 0;
 function send(msg) {
+  const bytes = protocol.serialize(msg, seq++ & 255);
+  if (replyTo === 'all') {
+    for (const p of peers.values()) sock.send(bytes, p.port, p.address);
+    return;
+  }
   if (!peer) return;
-  sock.send(protocol.serialize(msg, seq++ & 255), peer.port, peer.address);
+  sock.send(bytes, peer.port, peer.address);
 }
 
 const R = 6378137.0;
@@ -173,7 +187,15 @@ function onPacket(packet) {
 
 const input = new PassThrough();
 input.pipe(new mavlink.MavLinkPacketSplitter()).pipe(new mavlink.MavLinkPacketParser()).on('data', onPacket);
-sock.on('message', (msg, rinfo) => { peer = rinfo; input.write(msg); });
+sock.on('message', (msg, rinfo) => {
+  if (replyTo === 'last' || (replyTo === 'first' && !peer)) peer = rinfo;
+  const key = `${rinfo.address}:${rinfo.port}`;
+  if (!peers.has(key)) {
+    peers.set(key, rinfo);
+    console.error(`mission_gcs: heard ${key}`);
+  }
+  input.write(msg);
+});
 sock.on('error', (e) => { process.stderr.write(`mission_gcs: ${e.message}\n`); process.exit(2); });
 sock.bind(port, '127.0.0.1', () => process.stderr.write(`mission_gcs: listening on udp 127.0.0.1:${port} for vehicles ${vehicles.join(',')}\n`));
 

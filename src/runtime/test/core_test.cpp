@@ -81,7 +81,10 @@ TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
   EXPECT_GE(px4.ground_truth(), 990u);  // asked for every 5000 us -> every other exchange
   // the double's altitude hold flew it to ~5 m
   EXPECT_NEAR(-s.vehicle().truth().state.p_ned_m.z(), 5.0, 0.7);
-  EXPECT_GT(s.stats().to_router, 5u);  // heartbeats went to the router
+  // a PX4 SITL link is not routed by default (PX4 serves its own MAVLink):
+  // the heartbeats are counted and dropped
+  EXPECT_GT(s.stats().not_routed, 5u);
+  EXPECT_EQ(s.stats().to_router, 0u);
 }
 
 TEST(FrameworkCore, LockstepIsDeterministic) {

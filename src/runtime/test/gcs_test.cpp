@@ -35,15 +35,15 @@ using testing::wait_for;
 constexpr int kVehicles = 15;
 
 std::string fleet_yaml(int sim_port, double duration_s, const std::string& ground_stations,
-                       const std::string& endpoints) {
+                       const std::string& endpoints, bool route = true) {
   return "scenario: {name: gcs, duration_s: " + std::to_string(duration_s) +
          ", realtime: false, seed: 4}\n"
          "ground_stations: [" +
          ground_stations + "]\nendpoints: [" + endpoints +
          "]\n"
          "vehicles:\n  - name: v\n    model: x500\n    count: " +
-         std::to_string(kVehicles) + "\n    companion: none\n    link: {kind: px4-sitl, port: " +
-         std::to_string(sim_port) + "}\n";
+         std::to_string(kVehicles) + "\n    companion: none\n    link: {kind: px4-sitl, route_mavlink: " +
+         (route ? "true" : "false") + ", port: " + std::to_string(sim_port) + "}\n";
 }
 
 std::vector<Px4DoubleOptions> px4_fleet(int sim_port) {
@@ -130,6 +130,57 @@ TEST(GroundStation, NodeMavlinkHearsFifteenPx4Heartbeats) {
   std::uint64_t to_router = 0;
   for (const auto& s : core.sessions()) to_router += s->stats().to_router;
   EXPECT_EQ(static_cast<std::uint64_t>(total), to_router);
+}
+
+// PX4 SITL serves its own MAVLink ports; by default hilsim does not speak
+// for it on 14550: a ground station answering the first sender it hears
+// (pymavlink's udpin and many scripts) must find PX4 itself, not hilsim
+TEST(GroundStation, Px4SitlLinkIsNotRelayedUnlessAsked) {
+  const int sim_port = port_base();
+  const int server_port = port_base() + 16;
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(fleet_yaml(sim_port, 0, "", "udp-server:127.0.0.1:" + std::to_string(server_port),
+                                               /*route=*/false),
+                                    "gcs.yaml"),
+                     opts);
+  Px4DoubleFleet px4(px4_fleet(sim_port));
+  core.start();
+  px4.start();
+  int gcs_fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(gcs_fd, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(server_port));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  mavlink::Heartbeat hb;
+  hb.type = 6;
+  hb.mavlink_version = 3;
+  const mavlink::Frame f = mavlink::pack(hb, 255, 190, 0);
+  (void)!sendto(gcs_fd, f.data(), f.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  // the doubles send heartbeats on their simulator links every sim second
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::uint64_t dropped = 0;
+        for (const auto& s : core.sessions()) dropped += s->stats().not_routed;
+        return dropped >= 2 * static_cast<std::uint64_t>(kVehicles);
+      },
+      30))
+      << "the doubles' heartbeats never arrived";
+  timeval tv{0, 300000};
+  setsockopt(gcs_fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buf[512];
+  const ssize_t n = recv(gcs_fd, buf, sizeof buf, 0);
+  core.request_stop();
+  core.stop();
+  px4.stop();
+  ::close(gcs_fd);
+  EXPECT_LT(n, 0) << "hilsim relayed " << n << " bytes of the vehicle's MAVLink to the ground station";
+  for (const auto& s : core.sessions()) {
+    EXPECT_EQ(s->stats().to_router, 0u);
+    EXPECT_EQ(s->stats().from_router, 0u);
+  }
+  for (std::size_t i = 0; i < px4.size(); ++i) EXPECT_EQ(px4.autopilot(i).commands(), 0u);
 }
 
 // a ground station on a UDP socket, talking to the core's udp-server endpoint

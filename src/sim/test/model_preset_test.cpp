@@ -91,16 +91,39 @@ TEST(ModelPreset, X500MatchesThePx4Table) {
   EXPECT_FALSE(p.battery.enabled);
 }
 
-TEST(ModelPreset, IrisMatchesThePx4Table) {
+// the iris is what PX4's none_iris airframe (10016) assumes: its CA_ROTORn
+// geometry and KM, thrust linear in the command (THR_MDL_FAC 0) and a hover
+// at MPC_THR_HOVER's default 0.5 at PX4's default home altitude
+TEST(ModelPreset, IrisMatchesPx4sNoneIrisAirframe) {
   const MultirotorParams p = read_multirotor_params(ConfigNode::load_file(kPresetDir + "/iris.yaml"));
   EXPECT_DOUBLE_EQ(p.body.mass_kg, 1.535);
   EXPECT_DOUBLE_EQ(p.body.inertia_body_kg_m2(2, 2), 0.055225);
-  EXPECT_DOUBLE_EQ(p.motor.thrust_coefficient_n_s2, 5.84e-6);
-  EXPECT_DOUBLE_EQ(p.motor.omega_max_rad_s, 1100.0);
-  EXPECT_DOUBLE_EQ(p.motor.moment_coefficient_m, 0.06);
+  EXPECT_DOUBLE_EQ(p.motor.moment_coefficient_m, 0.05);
+  EXPECT_DOUBLE_EQ(p.motor.thrust_model_factor, 0.0);
   ASSERT_EQ(p.rotors.size(), 4u);
-  EXPECT_EQ(p.rotors[0].position_body_m, Vec3(0.13, 0.22, 0));   // front-right
-  EXPECT_EQ(p.rotors[1].position_body_m, Vec3(-0.13, -0.20, 0)); // rear-left
+  EXPECT_EQ(p.rotors[0].position_body_m, Vec3(0.1515, 0.245, 0));     // CA_ROTOR0_PX/PY
+  EXPECT_EQ(p.rotors[1].position_body_m, Vec3(-0.1515, -0.1875, 0));  // CA_ROTOR1_PX/PY
+  // thrust linear in the command: half the command, half the full thrust
+  const Multirotor m(p);
+  const double w_half = m.commanded_omega_rad_s(0.5, true), w_full = m.commanded_omega_rad_s(1.0, true);
+  EXPECT_NEAR(w_half * w_half / (w_full * w_full), 0.5, 1e-12);
+  // hover command at 488 m (ISA density 1.1686 kg/m^3): 0.50
+  const double sigma = 1.16863 / p.reference_density_kg_m3;
+  const double f_full = 4.0 * sigma * p.motor.thrust_coefficient_n_s2 * w_full * w_full;
+  EXPECT_NEAR(p.body.mass_kg * kStandardGravity / f_full, 0.50, 0.005);
+}
+
+TEST(ModelPreset, ThrustModelFactorIsValidated) {
+  const std::string text = "type: multirotor\nname: t\nmass_kg: 1\ninertia_kg_m2: [0.01, 0.01, 0.02]\n"
+                           "motor: {thrust_coefficient_n_s2: 1e-5, omega_max_rad_s: 1000, thrust_model_factor: 1.5}\n"
+                           "rotors:\n  - {position_m: [0.1, 0.1, 0], spin: ccw}\n  - {position_m: [-0.1, -0.1, 0], spin: ccw}\n"
+                           "  - {position_m: [0.1, -0.1, 0], spin: cw}\n  - {position_m: [-0.1, 0.1, 0], spin: cw}\n";
+  try {
+    read_multirotor_params(ConfigNode::load_string(text, "t.yaml"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("motor.thrust_model_factor"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ModelPreset, HexaFollowsPx4HexXOrderAndBalances) {
