@@ -14,3 +14,15 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 3 24550 24560)
   set_tests_properties(mission.node_gcs_three_vehicles PROPERTIES LABELS mission TIMEOUT 200)
 endif()
+
+# a real PX4 SITL (HILSIM_PX4_BUILD, docs/autopilots/px4.md) flies the shipped
+# presets with a first-sender ground station; skipped (exit 77) without it
+if(HILSIM_BUILD_TESTS AND TARGET hilsim)
+  add_test(NAME px4.iris_mission_first_sender_gcs
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_sitl_test.sh ${PROJECT_BINARY_DIR} iris)
+  add_test(NAME px4.x500_mission_first_sender_gcs
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_sitl_test.sh ${PROJECT_BINARY_DIR} x500
+                   ${PROJECT_SOURCE_DIR}/scenarios/px4/x500.env)
+  set_tests_properties(px4.iris_mission_first_sender_gcs px4.x500_mission_first_sender_gcs PROPERTIES
+    LABELS px4 TIMEOUT 240 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp14550)
+endif()
