@@ -58,6 +58,7 @@ struct EndpointStats {
   std::uint64_t tx_discarded = 0;        // accepted, then thrown away because the link closed
   std::uint64_t tx_errors = 0;           // write errors (and empty frames)
   std::uint64_t rx_errors = 0;           // read errors, bad datagrams, failed accepts
+  std::uint64_t refused_clients = 0;     // TCP server: clients beyond tcp_max_clients, closed at once
 };
 
 // Settings shared by all endpoints; each kind uses the fields named for it.
@@ -71,7 +72,7 @@ struct EndpointConfig {
   std::size_t udp_max_peers = 16;  // a new peer beyond this replaces the least recently seen
   TimeNs udp_peer_timeout_ns = 0;  // forget peers silent this long; 0: never
   // TCP server
-  std::size_t tcp_max_clients = 16;  // further clients are accepted and closed at once
+  std::size_t tcp_max_clients = 16;  // further clients are accepted and closed at once (refused_clients)
   // TCP client and serial: reconnect / reopen back-off, doubling from min to max
   TimeNs reconnect_min_ns = 50 * kNsPerMs;
   TimeNs reconnect_max_ns = 2 * kNsPerS;

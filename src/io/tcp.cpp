@@ -114,7 +114,7 @@ void TcpServerEndpoint::handle_read() {
       return;
     }
     if (clients_.size() >= config_.tcp_max_clients) {
-      ++stats_.rx_errors;
+      ++stats_.refused_clients;
       close(cfd);
       continue;
     }
@@ -203,6 +203,7 @@ void TcpServerEndpoint::add_stats(EndpointStats& sum, const EndpointStats& s) {
   sum.tx_discarded += s.tx_discarded;
   sum.tx_errors += s.tx_errors;
   sum.rx_errors += s.rx_errors;
+  sum.refused_clients += s.refused_clients;
 }
 
 const EndpointStats& TcpServerEndpoint::stats() const {

@@ -79,7 +79,12 @@ void VehicleSession::bind(io::Reactor& reactor) {
   };
   switch (l.kind) {
     case LinkKind::kPx4SitlTcp: {
-      auto server = std::make_unique<io::TcpServerEndpoint>(reactor, config_.name + "-px4", l.host, port);
+      // one autopilot per vehicle: a second client (a stray PX4 or test
+      // program on the same port) is refused and counted, and never takes
+      // over or disturbs the vehicle the first one flies
+      io::EndpointConfig ec;
+      ec.tcp_max_clients = 1;
+      auto server = std::make_unique<io::TcpServerEndpoint>(reactor, config_.name + "-px4", l.host, port, ec);
       bound_port_ = server->local_port();
       server->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
         if (ev == io::LinkEvent::kUp) on_link_up();
@@ -116,6 +121,16 @@ void VehicleSession::bind(io::Reactor& reactor) {
   // links without a connection handshake are up at once
   if (l.kind == LinkKind::kPx4SitlUdp || l.kind == LinkKind::kPx4HitlSerial || l.kind == LinkKind::kNone)
     on_link_up();
+}
+
+void VehicleSession::note_refused_clients() {
+  // a second autopilot on this vehicle's port was turned away (tcp_max_clients 1)
+  const std::uint64_t refused = link_ ? link_->stats().refused_clients : 0;
+  if (refused > stats_.refused_clients) {
+    log("refused %llu more autopilot connection(s) on port %d: the vehicle already has one",
+        static_cast<unsigned long long>(refused - stats_.refused_clients), bound_port_);
+    stats_.refused_clients = refused;
+  }
 }
 
 void VehicleSession::on_link_up() {
@@ -305,6 +320,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   last_sensor_time_us_ = time_usec;
   ++exchange_k_;
   ++stats_.exchanges;
+  if ((exchange_k_ & 255u) == 0) note_refused_clients();
   drain_from_router();
   if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {
     finished_.store(true, std::memory_order_release);

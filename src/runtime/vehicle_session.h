@@ -71,6 +71,7 @@ struct SessionStats {
   std::uint64_t to_router = 0;          // frames handed to the Data Router
   std::uint64_t from_router = 0;        // frames the router sent to the autopilot
   std::uint64_t not_routed = 0;         // other MAVLink on a link that is not routed (route_mavlink off)
+  std::uint64_t refused_clients = 0;    // second autopilots turned away from the vehicle's TCP port
   std::uint64_t send_failures = 0;      // the link refused a sensor frame
   std::uint64_t invalid_packets = 0;    // servo packets that did not parse
   std::uint64_t period_overruns = 0;    // simulator-driven ticks that came late by > 1 period
@@ -89,6 +90,7 @@ class VehicleSession {
   void on_tick(TimeNs now_ns);
   // write what the router queued for the autopilot
   void drain_from_router();
+  void note_refused_clients();
 
   const std::string& name() const { return config_.name; }
   const VehicleConfig& config() const { return config_; }

@@ -170,7 +170,8 @@ TEST(Tcp, ClientsBeyondTheLimitAreClosed) {
   ASSERT_TRUE(run_until(reactor, [&] { return b_events.size() == 2; }));
   EXPECT_EQ(b_events, (std::vector<LinkEvent>{LinkEvent::kUp, LinkEvent::kDown}));
   EXPECT_EQ(server.client_count(), 1u);
-  EXPECT_EQ(server.stats().rx_errors, 1u);
+  EXPECT_EQ(server.stats().refused_clients, 1u);
+  EXPECT_EQ(server.stats().rx_errors, 0u);
 }
 
 TEST(Tcp, ListenConflictNamesEndpointAddressAndError) {

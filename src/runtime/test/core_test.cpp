@@ -1,6 +1,9 @@
 #include "runtime/core.h"
 
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <arpa/inet.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -9,6 +12,8 @@
 #include <thread>
 
 #include "core_test_support.h"
+#include "mavlink/encoder.h"
+#include "mavlink/messages.h"
 #include "px4_double.h"
 
 namespace hilsim::runtime {
@@ -85,6 +90,47 @@ TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
   // the heartbeats are counted and dropped
   EXPECT_GT(s.stats().not_routed, 5u);
   EXPECT_EQ(s.stats().to_router, 0u);
+}
+
+// A second client on a vehicle's port (a stray PX4, a test program) is
+// refused: the autopilot that flies the vehicle keeps it, undisturbed.
+TEST(FrameworkCore, SecondAutopilotOnTheSamePortIsRefused) {
+  const int port = base_port();
+  FleetRun r = start_fleet(fleet_yaml(1, 6.0, port), 1, port);
+  ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->stats().exchanges > 250; }, 30));
+  const int intruder = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(intruder, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(intruder, reinterpret_cast<const sockaddr*>(&to), sizeof to), 0);
+  // it would command full throttle if it were heard
+  mavlink::HilActuatorControls m;
+  m.mode = 128;
+  for (int i = 0; i < 4; ++i) m.controls[i] = 1.0f;
+  const mavlink::Frame f = mavlink::pack(m, 1, 1, 0);
+  (void)!send(intruder, f.data(), f.size(), MSG_NOSIGNAL);
+  // the core closes it
+  timeval tv{5, 0};
+  setsockopt(intruder, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buf[64];
+  const ssize_t n = recv(intruder, buf, sizeof buf, 0);
+  const int err = errno;
+  ::close(intruder);
+  // closed: an orderly end of stream, or a reset (the core closed it with our frame unread)
+  EXPECT_TRUE(n == 0 || (n < 0 && err == ECONNRESET)) << "the second client was not closed: recv " << n << ", "
+                                                      << std::strerror(err);
+  ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60));
+  r.core->stop();
+  for (auto& d : r.doubles) d->stop();
+  const VehicleSession& s = *r.core->sessions()[0];
+  EXPECT_EQ(s.stats().refused_clients, 1u);
+  EXPECT_EQ(s.stats().connects, 1u);
+  EXPECT_EQ(s.stats().stalls, 0u);
+  EXPECT_EQ(s.stats().exchanges, 1500u);
+  // the double's altitude hold still flew it to ~5 m
+  EXPECT_NEAR(-s.vehicle().truth().state.p_ned_m.z(), 5.0, 0.7);
 }
 
 TEST(FrameworkCore, LockstepIsDeterministic) {
