@@ -4,11 +4,13 @@
 #include <signal.h>
 
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <stdexcept>
 #include <thread>
 
 #include "io/io_error.h"
+#include "runtime/px4_launcher.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -45,6 +47,8 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
     else if (a == "--busy-poll") c.options.busy_poll = true;
     else if (a == "--quiet") c.options.quiet = true;
     else if (a == "--stats") c.stats_interval_s = number(a, value(), 0.1, 86400);
+    else if (a == "--px4") c.px4_build = value();
+    else if (a == "--px4-out") c.px4_out = value();
     else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'");
     else if (c.scenario.empty()) c.scenario = a;
     else throw std::invalid_argument("more than one scenario file given ('" + c.scenario + "', '" + a + "')");
@@ -58,7 +62,10 @@ int run_main(int argc, char** argv) {
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
-        "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S]");
+        "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
+        "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: PX4-Autopilot/build/px4_sitl_default),\n"
+        "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's share/hilsim/scenarios/px4/MODEL.env;\n"
+        "              logs in DIR/<vehicle>/px4.log under --px4-out (default out/px4); stopped with the run");
     return 0;
   }
   RunCommand cmd;
@@ -80,13 +87,29 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "hilsim: running '%s' (%zu vehicle(s), %s, %.0f Hz)%s\n", sc.name.c_str(),
                  sc.vehicles.size(), to_string(sc.sync), sc.sim_rate_hz,
                  cmd.options.duration_s.value_or(sc.duration_s) > 0 ? "" : " until stopped (Ctrl-C)");
+    std::unique_ptr<Px4Launcher> px4;
+    if (!cmd.px4_build.empty()) {
+      Px4LaunchOptions po;
+      po.build_dir = cmd.px4_build;
+      po.out_dir = cmd.px4_out;
+      px4 = std::make_unique<Px4Launcher>(sc, po);
+    }
     std::thread watcher([&] {
       int sig = 0;
       sigwait(&set, &sig);
       if (sig != 0) core.request_stop();
     });
     core.start();
+    if (px4) {
+      // the core listens first; PX4 connects to it
+      px4->start();
+      for (const Px4Instance& p : px4->instances())
+        std::fprintf(stderr, "hilsim: PX4 -i %d for '%s' (pid %d%s), log %s\n", p.instance, p.vehicle.c_str(),
+                     static_cast<int>(p.pid), p.env_file.empty() ? "" : (", parameters " + p.env_file).c_str(),
+                     p.log_path.c_str());
+    }
     core.wait();
+    if (px4) px4->stop();
     core.stop();
     pthread_kill(watcher.native_handle(), SIGTERM);  // release the watcher if no signal came
     watcher.join();

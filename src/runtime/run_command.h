@@ -11,6 +11,9 @@
 //   --busy-poll        event-driven shards spin instead of blocking (lowest latency, burns a core each)
 //   --quiet            no per-vehicle log lines
 //   --stats S          print the router's statistics every S seconds
+//   --px4 BUILD_DIR    start one unmodified PX4 SITL per px4-sitl vehicle (px4_launcher.h),
+//                      working directories and logs under --px4-out (default out/px4)
+//   --px4-out DIR
 
 #include <string>
 #include <vector>
@@ -23,6 +26,8 @@ struct RunCommand {
   std::string scenario;
   RunOptions options;
   double stats_interval_s = 0;
+  std::string px4_build;            // --px4: launch PX4 SITL instances
+  std::string px4_out = "out/px4";  // --px4-out
 };
 
 // throws std::invalid_argument naming the bad argument

@@ -1,0 +1,67 @@
+#pragma once
+// Px4Launcher: `hilsim run SCENARIO --px4 BUILD_DIR` — one unmodified PX4
+// SITL process per vehicle with a px4-sitl link, started as PX4's own
+// sitl_multiple_run.sh starts them:
+//   working directory  OUT/<vehicle>/ (parameters, logs, mission store), with
+//                      an `etc` link to BUILD_DIR/etc
+//   command            BUILD_DIR/bin/px4 -d -i N BUILD_DIR/etc
+//   environment        PX4_SYS_AUTOSTART (default 10016), PX4_SIM_MODEL
+//                      (default none_iris), and the PX4_PARAM_<NAME> lines
+//                      of the preset's parameter file share/hilsim/scenarios/
+//                      px4/<model>.env when there is one (x500.env)
+//   output             OUT/<vehicle>/px4.log (stdout and stderr)
+// PX4 instance N connects to TCP 4560+N, so each vehicle's link port must be
+// 4560 + its instance (the default). stop() sends SIGTERM to each PX4's
+// process group, waits up to 3 s, then SIGKILL: nothing is left running.
+//
+// Thread safety: one owner thread.
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include "runtime/scenario.h"
+
+namespace hilsim::runtime {
+
+struct Px4LaunchOptions {
+  std::string build_dir;                 // PX4-Autopilot/build/px4_sitl_default
+  std::string out_dir = "out/px4";       // one working directory per vehicle below it
+  std::string autostart = "10016";       // PX4_SYS_AUTOSTART
+  std::string sim_model = "none_iris";   // PX4_SIM_MODEL
+};
+
+struct Px4Instance {
+  std::string vehicle;
+  int instance = 0;
+  std::string work_dir, log_path, env_file;  // env_file empty: none for this model
+  pid_t pid = -1;   // the px4 process while it runs
+  pid_t pgid = -1;  // its process group (the start script's shell and helpers too)
+};
+
+class Px4Launcher {
+ public:
+  // checks the build (bin/px4, etc/) and every vehicle's link; throws
+  // ConfigError naming the vehicle or the missing file
+  Px4Launcher(const Scenario& scenario, const Px4LaunchOptions& options);
+  ~Px4Launcher();
+  Px4Launcher(const Px4Launcher&) = delete;
+  Px4Launcher& operator=(const Px4Launcher&) = delete;
+
+  void start();   // throws std::runtime_error when a process cannot be started
+  void stop();
+  const std::vector<Px4Instance>& instances() const { return instances_; }
+  // instances whose process has exited (checked without waiting)
+  int exited();
+
+ private:
+  Px4LaunchOptions options_;
+  std::vector<Px4Instance> instances_;
+};
+
+// KEY=VALUE lines of a PX4 environment file (comments and blanks skipped);
+// throws ConfigError naming the file and line of anything else
+std::vector<std::pair<std::string, std::string>> read_px4_env_file(const std::string& path);
+
+}  // namespace hilsim::runtime

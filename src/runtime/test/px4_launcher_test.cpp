@@ -1,0 +1,113 @@
+#include "runtime/px4_launcher.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "common/config.h"
+
+namespace hilsim::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+
+// a stand-in PX4 build: bin/px4 is a shell script that records how it was
+// started (arguments, working directory, environment) and then runs until killed
+class FakePx4Build : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("hilsim_px4_launcher_" + std::to_string(::getpid()));
+    fs::create_directories(root_ / "build" / "bin");
+    fs::create_directories(root_ / "build" / "etc");
+    const fs::path px4 = root_ / "build" / "bin" / "px4";
+    std::ofstream(px4) << "#!/bin/sh\n"
+                          "echo \"args $*\"\necho \"cwd $(pwd)\"\n"
+                          "echo \"autostart $PX4_SYS_AUTOSTART model $PX4_SIM_MODEL fac ${PX4_PARAM_THR_MDL_FAC:-none}\"\n"
+                          "[ -L etc ] && echo etc-linked\n"
+                          "trap 'echo terminated; exit 0' TERM\n"
+                          "while true; do sleep 0.05; done\n";
+    fs::permissions(px4, fs::perms::owner_all);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path root_;
+};
+
+Scenario fleet_of(int n, const std::string& model) {
+  return parse_scenario("scenario: {name: t}\nvehicles:\n  - {name: uav, model: " + model + ", count: " +
+                            std::to_string(n) + ", companion: none, link: {kind: px4-sitl}}\n",
+                        "fleet.yaml");
+}
+
+TEST_F(FakePx4Build, StartsOnePx4PerVehicleAndStopsThemAll) {
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  Px4Launcher launcher(fleet_of(3, "x500"), o);
+  ASSERT_EQ(launcher.instances().size(), 3u);
+  launcher.start();
+  // each has written its first lines
+  for (const Px4Instance& p : launcher.instances()) {
+    for (int i = 0; i < 100 && read(p.log_path).find("etc-linked") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(launcher.exited(), 0);
+  launcher.stop();
+  EXPECT_EQ(launcher.exited(), 3);
+  for (const Px4Instance& p : launcher.instances()) {
+    const std::string log = read(p.log_path);
+    const fs::path build = fs::absolute(root_ / "build");
+    EXPECT_NE(log.find("args -d -i " + std::to_string(p.instance) + " " + (build / "etc").string()), std::string::npos)
+        << log;
+    EXPECT_NE(log.find("cwd " + fs::absolute(p.work_dir).string()), std::string::npos) << log;
+    // PX4's none_iris airframe, and the x500's PX4 parameters from share/hilsim/scenarios/px4/x500.env
+    EXPECT_NE(log.find("autostart 10016 model none_iris fac 0.69"), std::string::npos) << log;
+    EXPECT_NE(log.find("etc-linked"), std::string::npos) << log;
+    EXPECT_NE(log.find("terminated"), std::string::npos) << "not stopped with SIGTERM: " << log;
+  }
+  EXPECT_NE(launcher.instances()[2].work_dir.find("uav3"), std::string::npos);
+}
+
+TEST_F(FakePx4Build, IrisNeedsNoParameterFile) {
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  Px4Launcher launcher(fleet_of(1, "iris"), o);
+  EXPECT_EQ(launcher.instances()[0].env_file, "");
+}
+
+TEST(Px4Launcher, RefusesWhatCannotWork) {
+  Px4LaunchOptions o;
+  o.build_dir = "/nonexistent/px4_sitl_default";
+  try {
+    Px4Launcher l(fleet_of(1, "x500"), o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a PX4 SITL build"), std::string::npos);
+  }
+}
+
+TEST(Px4Launcher, EnvFileErrorsNameTheLine) {
+  const fs::path f = fs::temp_directory_path() / "hilsim_bad.env";
+  std::ofstream(f) << "# comment\nPX4_PARAM_A=1\n\nthis is not an assignment\n";
+  try {
+    read_px4_env_file(f.string());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(":4:"), std::string::npos) << e.what();
+  }
+  fs::remove(f);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
