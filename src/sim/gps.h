@@ -29,8 +29,12 @@ struct GpsConfig {
   bool enabled = true;
   double rate_hz = 10.0;
   int delay_samples = 0;
-  double horizontal_gm_stddev_m = 0.4;   // slowly wandering error, per axis
-  double vertical_gm_stddev_m = 0.8;
+  // slowly wandering error, per axis. Small enough by default that a healthy
+  // fix never differs from the barometer by PX4's 1 m home-correction
+  // threshold (|e_v| > 1 m is a 3.3-sigma event), as a good receiver under
+  // open sky; raise them to test an estimator against a poor one.
+  double horizontal_gm_stddev_m = 0.2;
+  double vertical_gm_stddev_m = 0.3;
   double gm_correlation_time_s = 60.0;
   double horizontal_noise_stddev_m = 0.05;  // white, per sample and axis
   double vertical_noise_stddev_m = 0.1;

@@ -54,7 +54,7 @@ struct FlightHarnessOptions {
   bool rangefinder = false;
   bool gps = true;
   int gps_fix_type = 3;
-  // the receiver's slowly wandering position error (Gauss-Markov, 0.4 m / 0.8 m, 60 s); its white noise stays on
+  // the receiver's slowly wandering position error (Gauss-Markov, 0.2 m / 0.3 m, 60 s); its white noise stays on
   bool gps_wander = true;
 };
 

@@ -3,7 +3,7 @@
 // alone; the assertions are on the vehicle's truth.
 //
 // The simulated GPS has a slowly wandering position error (Gauss-Markov,
-// 0.4 m per axis, 60 s): an autopilot cannot tell it from motion, so where a
+// 0.2 m horizontally, 0.3 m vertically, 60 s): an autopilot cannot tell it from motion, so where a
 // tolerance is about the autopilot's own accuracy the test allows for the
 // part of that wander that happened during the measurement and says so.
 #include "autopilot/flight_controller.h"

@@ -78,12 +78,12 @@ TEST(Gps, PositionErrorHasTheConfiguredSigma) {
     const double m = s / v.size();
     return std::sqrt(s2 / v.size() - m * m);
   };
-  EXPECT_NEAR(sd(north), std::hypot(0.4, 0.05), 0.05 * std::hypot(0.4, 0.05));
-  EXPECT_NEAR(sd(down), std::hypot(0.8, 0.1), 0.05 * std::hypot(0.8, 0.1));
+  EXPECT_NEAR(sd(north), std::hypot(0.2, 0.05), 0.05 * std::hypot(0.2, 0.05));
+  EXPECT_NEAR(sd(down), std::hypot(0.3, 0.1), 0.05 * std::hypot(0.3, 0.1));
   Gps gps(c, 250.0, 1);
   const GpsSample& s = gps.measure(0, Vec3::Zero(), Vec3::Zero(), geo);
-  EXPECT_NEAR(s.eph_m, std::sqrt(2.0) * std::hypot(0.4, 0.05), 1e-12);
-  EXPECT_NEAR(s.epv_m, std::hypot(0.8, 0.1), 1e-12);
+  EXPECT_NEAR(s.eph_m, std::sqrt(2.0) * std::hypot(0.2, 0.05), 1e-12);
+  EXPECT_NEAR(s.epv_m, std::hypot(0.3, 0.1), 1e-12);
 }
 
 TEST(Gps, ErrorWandersSlowly) {

@@ -1,0 +1,117 @@
+'use strict';
+// A scripted ground station (node-mavlink) that measures how steadily a
+// vehicle holds its takeoff altitude: it arms the vehicle, sends
+// MAV_CMD_NAV_TAKEOFF (PX4 climbs to MIS_TAKEOFF_ALT, 2.5 m by default),
+// then records GLOBAL_POSITION_INT.relative_alt against the vehicle's own
+// clock (time_boot_ms, which in lockstep is sim time) and every
+// HOME_POSITION the vehicle reports (a home move shifts relative_alt).
+// Prints one JSON line: the altitude's min / max / mean over the hold window
+// and the number of home changes.
+//
+//   node takeoff_hold.js [--port 14550] [--sysid 1] [--settle 10] [--hold 60] [--timeout 300]
+// --settle: sim seconds after the takeoff command before the window opens
+// --hold:   sim seconds of the window
+const dgram = require('dgram');
+const path = require('path');
+const { PassThrough } = require('stream');
+let mavlink;
+try {
+  mavlink = require('node-mavlink');
+} catch (e) {
+  mavlink = require(path.join(__dirname, '..', '..', 'test', 'node', 'node_modules', 'node-mavlink'));
+}
+const { common, minimal } = mavlink;
+
+const args = process.argv.slice(2);
+const opt = (name, def) => {
+  const i = args.indexOf(`--${name}`);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : def;
+};
+const port = Number(opt('port', 14550));
+const sysid = Number(opt('sysid', 1));
+const settleS = Number(opt('settle', 10));
+const holdS = Number(opt('hold', 60));
+const timeoutS = Number(opt('timeout', 300));
+
+const sock = dgram.createSocket('udp4');
+let peer = null;
+const protocol = new mavlink.MavLinkProtocolV2(255, 190);
+let seq = 0;
+function send(msg) {
+  if (peer) sock.send(protocol.serialize(msg, seq++ & 255), peer.port, peer.address);
+}
+function command(cmd, p = []) {
+  const c = new common.CommandLong();
+  c.targetSystem = sysid; c.targetComponent = 1; c.command = cmd; c.confirmation = 0;
+  [c._param1, c._param2, c._param3, c._param4, c._param5, c._param6, c._param7] = [0, 0, 0, 0, 0, 0, 0].map((d, i) => (p[i] === undefined ? d : p[i]));
+  send(c);
+}
+
+const s = { phase: 'wait', armed: false, askedRate: false, tTakeoffMs: null, lastMs: 0, samples: [], homes: [], lastSend: 0, maxAlt: -1e9 };
+
+function onPacket(packet) {
+  if (packet.header.sysid !== sysid || packet.header.compid !== 1) return;
+  const clazz = { ...minimal.REGISTRY, ...common.REGISTRY }[packet.header.msgid];
+  if (!clazz) return;
+  const m = packet.protocol.data(packet.payload, clazz);
+  switch (packet.header.msgid) {
+    case minimal.Heartbeat.MSG_ID:
+      s.armed = (m.baseMode & 128) !== 0;
+      if (!s.askedRate) {
+        command(common.MavCmd.SET_MESSAGE_INTERVAL, [common.GlobalPositionInt.MSG_ID, 50000]);
+        s.askedRate = true;
+      }
+      if (s.phase === 'wait') s.phase = 'arm';
+      if (s.phase === 'arm' && s.armed) { s.phase = 'takeoff'; s.lastSend = 0; }
+      break;
+    case common.HomePosition.MSG_ID: {
+      const alt = m.altitude / 1000;
+      const last = s.homes[s.homes.length - 1];
+      if (!last || Math.abs(last.alt - alt) > 0.005 || last.lat !== m.latitude || last.lon !== m.longitude) {
+        s.homes.push({ t_s: s.lastMs / 1000, lat: m.latitude, lon: m.longitude, alt });
+      }
+      break;
+    }
+    case common.GlobalPositionInt.MSG_ID: {
+      s.lastMs = m.timeBootMs;
+      const rel = m.relativeAlt / 1000;
+      s.maxAlt = Math.max(s.maxAlt, rel);
+      if (s.phase === 'takeoff' && s.tTakeoffMs === null && rel > 0.5) s.tTakeoffMs = m.timeBootMs;  // climbing
+      if (s.tTakeoffMs !== null) {
+        const t = (m.timeBootMs - s.tTakeoffMs) / 1000;
+        if (t >= settleS && t <= settleS + holdS) s.samples.push(rel);
+        if (t > settleS + holdS) finish(0);
+      }
+      break;
+    }
+    default: break;
+  }
+}
+
+const input = new PassThrough();
+input.pipe(new mavlink.MavLinkPacketSplitter()).pipe(new mavlink.MavLinkPacketParser()).on('data', onPacket);
+sock.on('message', (msg, rinfo) => { if (!peer) peer = rinfo; input.write(msg); });
+sock.on('error', (e) => { process.stderr.write(`takeoff_hold: ${e.message}\n`); process.exit(2); });
+sock.bind(port, '127.0.0.1');
+const ticker = setInterval(() => {
+  const now = Date.now();
+  if (now - s.lastSend < 1000) return;
+  s.lastSend = now;
+  if (s.phase === 'arm') command(common.MavCmd.COMPONENT_ARM_DISARM, [1]);
+  if (s.phase === 'takeoff' && s.tTakeoffMs === null) command(common.MavCmd.NAV_TAKEOFF, [0, 0, 0, NaN, NaN, NaN, NaN]);
+}, 50);
+setTimeout(() => finish(1), timeoutS * 1000);
+
+function finish(code) {
+  clearInterval(ticker);
+  const n = s.samples.length;
+  const mean = n ? s.samples.reduce((a, b) => a + b, 0) / n : null;
+  const r = (x) => (x === null ? null : Number(x.toFixed(3)));
+  process.stdout.write(JSON.stringify({
+    sysid, samples: n, hold_window_s: holdS,
+    alt_min_m: n ? r(Math.min(...s.samples)) : null, alt_max_m: n ? r(Math.max(...s.samples)) : null, alt_mean_m: r(mean),
+    home_changes: Math.max(s.homes.length - 1, 0), homes: s.homes.map((h) => ({ t_s: r(h.t_s), alt_m: r(h.alt) })),
+  }) + '\n');
+  sock.close();
+  process.exit(code === 0 && n > 0 ? 0 : 1);
+}
