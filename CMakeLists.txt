@@ -100,6 +100,8 @@ if(HILSIM_BUILD_TESTS)
   add_test(NAME layers.include_across_fails
            COMMAND ${PROJECT_SOURCE_DIR}/tools/check_include_roots.sh ${CMAKE_CXX_COMPILER} ${PROJECT_BINARY_DIR})
   set_tests_properties(layers.match_docs layers.include_across_fails PROPERTIES LABELS layers)
+  add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(format.clang_format PROPERTIES LABELS format TIMEOUT 120)
   add_test(NAME install.runs_from_a_moved_prefix
            COMMAND ${PROJECT_SOURCE_DIR}/tools/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.runs_from_a_moved_prefix PROPERTIES LABELS install TIMEOUT 120)

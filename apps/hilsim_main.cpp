@@ -44,12 +44,11 @@ int cmd_validate(int argc, char** argv) {
         throw hilsim::ConfigError(sc.file + ": vehicle '" + v.name + "': " + e.what());
       }
     }
-    std::printf("%s: ok — scenario '%s', %zu vehicle(s), %.0f Hz, %s\n", argv[0], sc.name.c_str(),
-                sc.vehicles.size(), sc.sim_rate_hz, hilsim::runtime::to_string(sc.sync));
+    std::printf("%s: ok — scenario '%s', %zu vehicle(s), %.0f Hz, %s\n", argv[0], sc.name.c_str(), sc.vehicles.size(),
+                sc.sim_rate_hz, hilsim::runtime::to_string(sc.sync));
     for (const auto& v : sc.vehicles)
       std::printf("  %-12s sysid %3d  model %-8s link %-14s port %5d  pose N %.1f E %.1f\n", v.name.c_str(), v.sysid,
-                  v.model.c_str(), hilsim::runtime::to_string(v.link.kind), v.link.port, v.pose.north_m,
-                  v.pose.east_m);
+                  v.model.c_str(), hilsim::runtime::to_string(v.link.kind), v.link.port, v.pose.north_m, v.pose.east_m);
     return 0;
   } catch (const hilsim::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

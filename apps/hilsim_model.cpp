@@ -27,11 +27,12 @@ int fail(const std::string& what, int status) {
 // replaces this process with the plotting script; returns only on failure
 int exec_plot(const hilsim::sim::ModelRunOptions& o) {
   std::string script = hilsim::find_data_file("tools", "plot_model_run.py");
-  if (script.empty()) return fail("--plot: tools/plot_model_run.py not found in " + hilsim::describe_data_dirs("tools"), 1);
-  std::string python = HILSIM_PYTHON, csv = o.out_path, out_flag = "--out",
-              png = o.plot_path, title_flag = "--title", title = o.preset;
-  std::vector<char*> args = {python.data(), script.data(), csv.data(), out_flag.data(), png.data(),
-                             title_flag.data(), title.data(), nullptr};
+  if (script.empty())
+    return fail("--plot: tools/plot_model_run.py not found in " + hilsim::describe_data_dirs("tools"), 1);
+  std::string python = HILSIM_PYTHON, csv = o.out_path, out_flag = "--out", png = o.plot_path, title_flag = "--title",
+              title = o.preset;
+  std::vector<char*> args = {python.data(), script.data(),     csv.data(),   out_flag.data(),
+                             png.data(),    title_flag.data(), title.data(), nullptr};
   execv(python.c_str(), args.data());
   return fail("--plot: cannot run " + python + ": " + std::strerror(errno), 1);
 }
@@ -80,9 +81,9 @@ int main(int argc, char** argv) {
     return fail(e.what(), 1);
   }
   out->flush();
-  if (!*out) return fail("writing " + (options.out_path.empty() ? std::string("standard output") : options.out_path) +
-                             " failed",
-                         1);
+  if (!*out)
+    return fail("writing " + (options.out_path.empty() ? std::string("standard output") : options.out_path) + " failed",
+                1);
 
   if (!options.out_path.empty()) {
     file.close();

@@ -44,9 +44,12 @@ enum class BoardMode { kBoardDriven, kPassive, kLockstepEcho };
 class Boards {
  public:
   Boards(int n, int base_port, BoardMode mode, TimeNs period_ns) : mode_(mode), period_ns_(period_ns) {
-    for (int i = 0; i < n; ++i) conns_.push_back(std::make_unique<Conn>(base_port + i, static_cast<std::uint8_t>(i + 1)));
+    for (int i = 0; i < n; ++i)
+      conns_.push_back(std::make_unique<Conn>(base_port + i, static_cast<std::uint8_t>(i + 1)));
   }
-  void start() { thread_ = std::thread([this] { run(); }); }
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
   void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
@@ -171,7 +174,8 @@ std::string scenario_yaml(int n, const char* sync, const char* executor, int por
 }
 
 void print_row(const char* label, int n, const std::vector<double>& xs_us, int skip) {
-  std::vector<double> v(xs_us.begin() + std::min<std::size_t>(xs_us.size(), static_cast<std::size_t>(skip)), xs_us.end());
+  std::vector<double> v(xs_us.begin() + std::min<std::size_t>(xs_us.size(), static_cast<std::size_t>(skip)),
+                        xs_us.end());
   const Summary s = summarize(v);
   std::printf("| %s | %d | %.4f | %.4f | %.4f | %.4f | %.4f | %zu |\n", label, n, s.mean / 1e3, s.stddev / 1e3,
               s.p50 / 1e3, s.p99 / 1e3, s.max / 1e3, s.count);
@@ -215,27 +219,31 @@ int main(int argc, char** argv) {
   double seconds = 20;
   std::string out;
   for (int i = 1; i + 1 < argc; ++i) {
-    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--out")) out = argv[++i];
+    if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--out"))
+      out = argv[++i];
   }
   const int port = 61000;  // above the ephemeral port range
   std::printf("# hilsim framework-core timing (loopback TCP, emulated boards on one thread)\n\n");
-  std::printf("| measure | vehicles | mean ms | std ms | p50 ms | p99 ms | max ms | samples |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| measure | vehicles | mean ms | std ms | p50 ms | p99 ms | max ms | samples "
+      "|\n|---|---|---|---|---|---|---|---|\n");
   for (int n : {1, 3, 15}) {
-    const CaseResult r = run_case(n, "board-driven", "threads", BoardMode::kBoardDriven, seconds, port,
-                                  out, "board_driven_" + std::to_string(n));
+    const CaseResult r = run_case(n, "board-driven", "threads", BoardMode::kBoardDriven, seconds, port, out,
+                                  "board_driven_" + std::to_string(n));
     print_row("L_sim board-driven", n, r.latency_us, 50);
   }
   for (int n : {1, 15}) {
-    const CaseResult r = run_case(n, "simulator-driven", "threads", BoardMode::kPassive, seconds, port,
-                                  out, "simulator_driven_" + std::to_string(n));
+    const CaseResult r = run_case(n, "simulator-driven", "threads", BoardMode::kPassive, seconds, port, out,
+                                  "simulator_driven_" + std::to_string(n));
     print_row("T_sns simulator-driven (4 ms)", n, r.tsns_us, 50);
   }
-  std::printf("\n| lockstep case | vehicles | sim s | wall s | real-time factor (per vehicle) |\n|---|---|---|---|---|\n");
+  std::printf(
+      "\n| lockstep case | vehicles | sim s | wall s | real-time factor (per vehicle) |\n|---|---|---|---|---|\n");
   for (auto [n, executor] : {std::pair{1, "threads"}, std::pair{15, "threads"}, std::pair{100, "sharded"}}) {
     const double sim_seconds = n == 1 ? 60.0 : 10.0;
-    const CaseResult r = run_case(n, "lockstep", executor, BoardMode::kLockstepEcho, sim_seconds, port,
-                                  "", "");
+    const CaseResult r = run_case(n, "lockstep", executor, BoardMode::kLockstepEcho, sim_seconds, port, "", "");
     std::printf("| %s | %d | %.1f | %.2f | %.1fx |\n", executor, n, r.sim_s, r.wall_s, r.sim_s / r.wall_s);
     std::fflush(stdout);
   }

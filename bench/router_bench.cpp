@@ -85,8 +85,8 @@ Result run_case(int dests, bool targeted, int frames, bool paced) {
       hub.attach(std::make_unique<io::UdpServerEndpoint>(reactor, "src", "127.0.0.1", 0, cfg)));
   std::vector<int> sinks;
   for (int i = 0; i < dests; ++i) {
-    auto& ep = static_cast<io::UdpServerEndpoint&>(hub.attach(
-        std::make_unique<io::UdpServerEndpoint>(reactor, "dst" + std::to_string(i), "127.0.0.1", 0, cfg)));
+    auto& ep = static_cast<io::UdpServerEndpoint&>(
+        hub.attach(std::make_unique<io::UdpServerEndpoint>(reactor, "dst" + std::to_string(i), "127.0.0.1", 0, cfg)));
     const int fd = udp_socket_to(ep.local_port());
     int big = 8 << 20;
     setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
@@ -104,8 +104,8 @@ Result run_case(int dests, bool targeted, int frames, bool paced) {
   // prebuilt frames so the generator costs little
   std::vector<mavlink::Frame> pool;
   for (int i = 0; i < 256; ++i)
-    pool.push_back(frame_for(targeted ? 76 : 0, 1, static_cast<std::uint8_t>(10 + i % dests),
-                             static_cast<std::uint8_t>(i)));
+    pool.push_back(
+        frame_for(targeted ? 76 : 0, 1, static_cast<std::uint8_t>(10 + i % dests), static_cast<std::uint8_t>(i)));
   std::atomic<bool> done{false};
   std::thread generator([&] {
     for (int i = 0; i < frames; ++i) {
@@ -114,8 +114,7 @@ Result run_case(int dests, bool targeted, int frames, bool paced) {
       if (paced) {
         // one frame every 20 us: latency without queueing behind a flood
         const TimeNs until = io::monotonic_now_ns() + 20 * kNsPerUs;
-        while (io::monotonic_now_ns() < until) {
-        }
+        while (io::monotonic_now_ns() < until) {}
       }
     }
     done = true;
@@ -156,17 +155,23 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
   std::printf("# hilsim router benchmark (%d frames per case, loopback UDP)\n\n", frames);
-  std::printf("| destinations | traffic | load | p50 us | p99 us | max us | mean us | routed | frames/s (router CPU) | frames/s (wall) |\n");
+  std::printf(
+      "| destinations | traffic | load | p50 us | p99 us | max us | mean us | routed | frames/s (router CPU) | "
+      "frames/s (wall) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  struct Case { int dests; bool targeted; bool paced; };
+  struct Case {
+    int dests;
+    bool targeted;
+    bool paced;
+  };
   for (const Case c : {Case{1, false, true}, Case{1, false, false}, Case{50, true, true}, Case{50, true, false},
                        Case{50, false, true}}) {
     const int n = c.paced ? std::min(frames, 50000) : frames;
     const Result r = run_case(c.dests, c.targeted, n, c.paced);
     std::printf("| %d | %s | %s | %.1f | %.1f | %.1f | %.2f | %llu/%llu | %.0f | %.0f |\n", c.dests,
-                c.targeted ? "targeted" : "broadcast", c.paced ? "paced 50k/s" : "flood", r.p50_us, r.p99_us,
-                r.max_us, r.mean_us, static_cast<unsigned long long>(r.routed),
-                static_cast<unsigned long long>(r.sent), r.frames_per_s_cpu, r.frames_per_s_wall);
+                c.targeted ? "targeted" : "broadcast", c.paced ? "paced 50k/s" : "flood", r.p50_us, r.p99_us, r.max_us,
+                r.mean_us, static_cast<unsigned long long>(r.routed), static_cast<unsigned long long>(r.sent),
+                r.frames_per_s_cpu, r.frames_per_s_wall);
     std::fflush(stdout);
   }
   return 0;

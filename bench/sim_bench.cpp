@@ -46,8 +46,8 @@ using namespace hilsim;
 using namespace hilsim::sim;
 
 const MultirotorParams& x500_params() {
-  static const MultirotorParams params = read_multirotor_params(
-      ConfigNode::load_file(find_model_preset("x500", default_model_search_path())));
+  static const MultirotorParams params =
+      read_multirotor_params(ConfigNode::load_file(find_model_preset("x500", default_model_search_path())));
   return params;
 }
 
@@ -92,7 +92,8 @@ class HoverPilot {
     const std::size_t n = (noise_offset_ + 4 * step) & (noise.size() - 1);
     const double m[4] = {thrust - roll + pitch + yaw, thrust + roll - pitch + yaw, thrust + roll + pitch - yaw,
                          thrust - roll - pitch - yaw};
-    for (std::size_t i = 0; i < 4; ++i) u.controls[i] = std::clamp(m[i] + noise[(n + i) & (noise.size() - 1)], 0.0, 1.0);
+    for (std::size_t i = 0; i < 4; ++i)
+      u.controls[i] = std::clamp(m[i] + noise[(n + i) & (noise.size() - 1)], 0.0, 1.0);
     u.armed = true;
   }
 
@@ -183,9 +184,8 @@ struct Fleet {
 void report(benchmark::State& state, const Fleet& fleet, std::int64_t vehicle_steps) {
   state.SetItemsProcessed(vehicle_steps);
   // 1000 * 250 * (cpu time / vehicle steps)
-  state.counters["core_frac_1000x250Hz"] =
-      benchmark::Counter(static_cast<double>(vehicle_steps) / 250000.0, benchmark::Counter::kIsRate |
-                                                                           benchmark::Counter::kInvert);
+  state.counters["core_frac_1000x250Hz"] = benchmark::Counter(
+      static_cast<double>(vehicle_steps) / 250000.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["on_ground"] =
       fleet.steps ? static_cast<double>(fleet.ground_steps) / static_cast<double>(fleet.steps) : 0.0;
   // mean height above the ground at the end (the pilots hold 5..20 m)
@@ -230,8 +230,7 @@ void BM_Fleet(benchmark::State& state) {
   for (auto _ : state) fleet.step_all();
   report(state, fleet, state.iterations() * n);
   // heap held per vehicle (model, environment, sensors with their delay lines, pilot)
-  state.counters["heap_bytes_per_vehicle"] =
-      static_cast<double>(heap_after - heap_before) / static_cast<double>(n);
+  state.counters["heap_bytes_per_vehicle"] = static_cast<double>(heap_after - heap_before) / static_cast<double>(n);
 }
 BENCHMARK(BM_Fleet)->ArgName("vehicles")->Arg(1)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 

@@ -57,9 +57,13 @@ struct HilsimModelInstance {
   int on_ground;
 };
 
-static const HilsimModelInfo kInfo = {
-    QUAD_REPORTED_ABI_VERSION, (uint32_t)sizeof(HilsimModelInputs), (uint32_t)sizeof(HilsimModelOutputs),
-    QUAD_ROTORS, QUAD_SAMPLE_TIME_S, QUAD_CLEARANCE_M, "c_quadrotor"};
+static const HilsimModelInfo kInfo = {QUAD_REPORTED_ABI_VERSION,
+                                      (uint32_t)sizeof(HilsimModelInputs),
+                                      (uint32_t)sizeof(HilsimModelOutputs),
+                                      QUAD_ROTORS,
+                                      QUAD_SAMPLE_TIME_S,
+                                      QUAD_CLEARANCE_M,
+                                      "c_quadrotor"};
 
 static const double kPosX[QUAD_ROTORS] = {1.0, -1.0, 1.0, -1.0};
 static const double kPosY[QUAD_ROTORS] = {1.0, -1.0, -1.0, 1.0};
@@ -117,8 +121,7 @@ static void derivative(const HilsimModelInstance* m, const QuadBody* s, const do
   }
 
   /* air-relative velocity in body axes: R^T (v - wind) */
-  const double va[3] = {s->v[0] - in->wind_ned_m_s[0], s->v[1] - in->wind_ned_m_s[1],
-                        s->v[2] - in->wind_ned_m_s[2]};
+  const double va[3] = {s->v[0] - in->wind_ned_m_s[0], s->v[1] - in->wind_ned_m_s[1], s->v[2] - in->wind_ned_m_s[2]};
   double fb[3];
   for (i = 0; i < 3; ++i) {
     const double vb = r[0 + i] * va[0] + r[3 + i] * va[1] + r[6 + i] * va[2];
@@ -129,9 +132,9 @@ static void derivative(const HilsimModelInstance* m, const QuadBody* s, const do
   /* translational: a = g + (R fb + F_ext) / m */
   for (i = 0; i < 3; ++i) {
     d->p[i] = s->v[i];
-    d->v[i] = in->gravity_ned_m_s2[i] +
-              (r[3 * i] * fb[0] + r[3 * i + 1] * fb[1] + r[3 * i + 2] * fb[2] + in->external_force_ned_n[i]) /
-                  p->mass_kg;
+    d->v[i] =
+        in->gravity_ned_m_s2[i] +
+        (r[3 * i] * fb[0] + r[3 * i + 1] * fb[1] + r[3 * i + 2] * fb[2] + in->external_force_ned_n[i]) / p->mass_kg;
   }
 
   /* attitude: q' = q (x) (0, w) / 2, using the unnormalised q */
@@ -173,7 +176,11 @@ HILSIM_MODEL_EXPORT HilsimModelInstance* hilsim_model_create(void) {
 
 HILSIM_MODEL_EXPORT int hilsim_model_set_parameter(HilsimModelInstance* m, const char* name, double value) {
   if (m == NULL || name == NULL || !isfinite(value)) return 1;
-  struct { const char* key; double* field; int positive; } table[] = {
+  struct {
+    const char* key;
+    double* field;
+    int positive;
+  } table[] = {
       {"mass_kg", &m->prm.mass_kg, 1},
       {"ixx_kg_m2", &m->prm.ixx_kg_m2, 1},
       {"iyy_kg_m2", &m->prm.iyy_kg_m2, 1},

@@ -49,8 +49,7 @@ double Airframe::command_for_normalised_thrust(double t) const {
 
 void Airframe::validate() const {
   auto bad = [&](const std::string& what) {
-    throw std::invalid_argument("airframe '" + name + "'" + (source.empty() ? "" : " (" + source + ")") + ": " +
-                                what);
+    throw std::invalid_argument("airframe '" + name + "'" + (source.empty() ? "" : " (" + source + ")") + ": " + what);
   };
   if (rotors.size() < 4 || rotors.size() > static_cast<std::size_t>(kMaxRotors)) {
     bad("needs 4 to 12 rotors, has " + std::to_string(rotors.size()));
@@ -91,9 +90,8 @@ Airframe Airframe::hexa_x(double arm_m) {
     const double b = bearing_deg * kDegToRad;
     return Vec3(arm_m * std::cos(b), arm_m * std::sin(b), 0.0);
   };
-  a.rotors = {{at(90), Vec3(0, 0, -1), -1},  {at(-90), Vec3(0, 0, -1), 1},
-              {at(-30), Vec3(0, 0, -1), -1}, {at(150), Vec3(0, 0, -1), 1},
-              {at(30), Vec3(0, 0, -1), 1},   {at(-150), Vec3(0, 0, -1), -1}};
+  a.rotors = {{at(90), Vec3(0, 0, -1), -1}, {at(-90), Vec3(0, 0, -1), 1}, {at(-30), Vec3(0, 0, -1), -1},
+              {at(150), Vec3(0, 0, -1), 1}, {at(30), Vec3(0, 0, -1), 1},  {at(-150), Vec3(0, 0, -1), -1}};
   return a;
 }
 
@@ -136,10 +134,12 @@ Airframe read_airframe(const ConfigNode& root) {
     a.rotors.push_back(g);
   }
   const ConfigNode motors = af.required("motors");
-  motors.expect_keys({"max_thrust_n", "idle_speed_ratio", "thrust_model_factor", "moment_coefficient_m", "time_constant_s"});
+  motors.expect_keys(
+      {"max_thrust_n", "idle_speed_ratio", "thrust_model_factor", "moment_coefficient_m", "time_constant_s"});
   a.rotor_max_thrust_n = motors.require_double("max_thrust_n", 0.01, 1e4);
   a.idle_speed_ratio = motors.get_double("idle_speed_ratio", a.idle_speed_ratio, 0.0, 0.89);
-  if (motors.has("thrust_model_factor")) a.thrust_model_factor = motors.get_double("thrust_model_factor", 0.0, 0.0, 1.0);
+  if (motors.has("thrust_model_factor"))
+    a.thrust_model_factor = motors.get_double("thrust_model_factor", 0.0, 0.0, 1.0);
   a.moment_coefficient_m = motors.get_double("moment_coefficient_m", a.moment_coefficient_m, 0.0, 1.0);
   a.motor_time_constant_s = motors.get_double("time_constant_s", a.motor_time_constant_s, 0.0, 1.0);
   a.rate_loop_inertia_kg_m2 = vec3(af.required("rate_loop_inertia_kg_m2"), 1e-6, 1e3);

@@ -27,25 +27,25 @@ namespace hilsim::autopilot {
 
 struct RotorGeometry {
   Vec3 position_body_m = Vec3::Zero();  // FRD, about the centre of mass
-  Vec3 axis_body = Vec3(0, 0, -1);      // thrust direction (unit)
-  int spin = 1;                         // +1 counter-clockwise seen from above, -1 clockwise
+  Vec3 axis_body = Vec3(0, 0, -1);  // thrust direction (unit)
+  int spin = 1;  // +1 counter-clockwise seen from above, -1 clockwise
 };
 
 struct Airframe {
   static constexpr int kMaxRotors = 12;
-  int id = 4001;                       // SYS_AUTOSTART
+  int id = 4001;  // SYS_AUTOSTART
   std::string name = "x500";
-  std::vector<RotorGeometry> rotors;   // PX4 motor order: rotors[0] is motor 1
-  double rotor_max_thrust_n = 8.55;    // per rotor at full command
-  double idle_speed_ratio = 0.15;      // rotor speed at command 0 / at command 1
-  double thrust_model_factor = -1.0;   // THR_MDL_FAC in [0, 1]; negative: the speed-linear law
-  double moment_coefficient_m = 0.016; // reaction torque per thrust
-  double motor_time_constant_s = 0.02; // for reference (docs, tuning)
+  std::vector<RotorGeometry> rotors;  // PX4 motor order: rotors[0] is motor 1
+  double rotor_max_thrust_n = 8.55;  // per rotor at full command
+  double idle_speed_ratio = 0.15;  // rotor speed at command 0 / at command 1
+  double thrust_model_factor = -1.0;  // THR_MDL_FAC in [0, 1]; negative: the speed-linear law
+  double moment_coefficient_m = 0.016;  // reaction torque per thrust
+  double motor_time_constant_s = 0.02;  // for reference (docs, tuning)
   Vec3 rate_loop_inertia_kg_m2 = Vec3(0.0217, 0.0217, 0.04);  // torque scale of the rate loop
-  double hover_thrust = 0.59;          // MPC_THR_HOVER default (normalised)
+  double hover_thrust = 0.59;  // MPC_THR_HOVER default (normalised)
   // PX4-style parameter overrides (name, value), applied over the defaults
   std::vector<std::pair<std::string, double>> parameters;
-  std::string source;                  // file it was read from (messages)
+  std::string source;  // file it was read from (messages)
 
   int rotor_count() const { return static_cast<int>(rotors.size()); }
   // per rotor thrust at u = 0 and u = 1 (N)

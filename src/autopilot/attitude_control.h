@@ -15,7 +15,7 @@ namespace hilsim::autopilot {
 
 struct AttitudeControlParams {
   Vec3 p = Vec3(6.5, 6.5, 2.8);  // MC_ROLL_P, MC_PITCH_P, MC_YAW_P (1/s)
-  double yaw_weight = 0.4;        // MC_YAW_WEIGHT
+  double yaw_weight = 0.4;  // MC_YAW_WEIGHT
   Vec3 rate_max_rad_s = Vec3(220.0, 220.0, 200.0) * kDegToRad;  // MC_ROLLRATE_MAX ...
 };
 

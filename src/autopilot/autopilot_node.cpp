@@ -417,9 +417,8 @@ void AutopilotNode::log_state_changes() {
 }
 
 int AutopilotNode::run() {
-  log(std::string("running: ") + to_string(options_.mode) + ", sysid " +
-      std::to_string(services_.identity().sysid) + ", " + std::to_string(fc_.motor_count()) + " motors (" +
-      options_.model + ")");
+  log(std::string("running: ") + to_string(options_.mode) + ", sysid " + std::to_string(services_.identity().sysid) +
+      ", " + std::to_string(fc_.motor_count()) + " motors (" + options_.model + ")");
   reactor_.run();
   if (probe_) probe_->flush();
   const HilLink::Counters& h = hil_.counters();

@@ -50,23 +50,23 @@
 namespace hilsim::autopilot {
 
 struct NodeOptions {
-  int instance = 0;               // -i N
-  int sysid = -1;                 // -1: N + 1
-  std::string model = "x500";     // airframe: SYS_AUTOSTART id, name or file (airframes/)
+  int instance = 0;  // -i N
+  int sysid = -1;  // -1: N + 1
+  std::string model = "x500";  // airframe: SYS_AUTOSTART id, name or file (airframes/)
   HilMode mode = HilMode::kLockstep;
-  bool mode_given = false;        // --mode given (else from --hil / --hitl)
-  std::string hil;                // endpoint spec; empty: tcp:127.0.0.1:4560+N
-  std::string gcs;                // empty: udp:127.0.0.1:14550; "none": no GCS link
-  int gcs_local_port = -1;        // -1: 18570 + N (udp client links only)
-  std::string offboard;           // empty: udp:127.0.0.1:14540+N; "none"
-  int offboard_local_port = -1;   // -1: 14580 + N
-  std::string params_path;        // empty: hilsim-autopilot-N.params; "none": not kept
-  std::string timing_dir;         // empty: no timing log
-  std::string name;               // timing-log vehicle name; empty: vehicle<N>
+  bool mode_given = false;  // --mode given (else from --hil / --hitl)
+  std::string hil;  // endpoint spec; empty: tcp:127.0.0.1:4560+N
+  std::string gcs;  // empty: udp:127.0.0.1:14550; "none": no GCS link
+  int gcs_local_port = -1;  // -1: 18570 + N (udp client links only)
+  std::string offboard;  // empty: udp:127.0.0.1:14540+N; "none"
+  int offboard_local_port = -1;  // -1: 14580 + N
+  std::string params_path;  // empty: hilsim-autopilot-N.params; "none": not kept
+  std::string timing_dir;  // empty: no timing log
+  std::string name;  // timing-log vehicle name; empty: vehicle<N>
   double cpu_cap_pct = 100.0;
-  double rate_hz = 250.0;         // control loop rate outside lockstep
-  bool quiet = false;             // no state-change log lines
-  bool list_airframes = false;    // --list-airframes: print them and exit
+  double rate_hz = 250.0;  // control loop rate outside lockstep
+  bool quiet = false;  // no state-change log lines
+  bool list_airframes = false;  // --list-airframes: print them and exit
 };
 
 // "ID  NAME  FILE" for every airframe file in the search path, one a line;

@@ -33,11 +33,9 @@ void CpuCap::wait_until(TimeNs deadline_ns) const {
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(sleep_until / kNsPerS);
     ts.tv_nsec = static_cast<long>(sleep_until % kNsPerS);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
   }
-  while (io::monotonic_now_ns() < deadline_ns) {
-  }
+  while (io::monotonic_now_ns() < deadline_ns) {}
 }
 
 }  // namespace hilsim::autopilot

@@ -145,8 +145,8 @@ void Estimator::align() {
   P_.setZero();
   P_.block<3, 3>(kP, kP).diagonal().setConstant(0.5 * 0.5);
   P_.block<3, 3>(kV, kV).diagonal().setConstant(0.3 * 0.3);
-  P_.block<3, 3>(kTh, kTh).diagonal() = Vec3(std::pow(2.0 * kDegToRad, 2), std::pow(2.0 * kDegToRad, 2),
-                                             std::pow(10.0 * kDegToRad, 2));
+  P_.block<3, 3>(kTh, kTh).diagonal() =
+      Vec3(std::pow(2.0 * kDegToRad, 2), std::pow(2.0 * kDegToRad, 2), std::pow(10.0 * kDegToRad, 2));
   P_.block<3, 3>(kBg, kBg).diagonal().setConstant(std::pow(0.2 * kDegToRad, 2));
   P_.block<3, 3>(kBa, kBa).diagonal().setConstant(0.05 * 0.05);
   aligned_ = true;
@@ -178,9 +178,9 @@ void Estimator::predict(const Vec3& gyro, const Vec3& accel, double dt) {
     out.block<3, kStates>(kV, 0).noalias() += a_v_ba * x.block<3, kStates>(kBa, 0);
     out.block<3, kStates>(kTh, 0).noalias() = a_th_bg * x.block<3, kStates>(kBg, 0);
   };
-  apply_a(P_, work_a_);                      // A P
-  work_b_ = work_a_.transpose();             // P A'
-  apply_a(work_b_, work_c_);                 // A P A'
+  apply_a(P_, work_a_);  // A P
+  work_b_ = work_a_.transpose();  // P A'
+  apply_a(work_b_, work_c_);  // A P A'
   P_ += work_a_ + work_b_ + work_c_;
 
   // process noise, per step as EKF2 takes it
@@ -418,8 +418,7 @@ void Estimator::on_gps(const GpsInput& gps) {
   const Vec3 vel_innovation = gps.v_ned_m_s - at_meas.v;
   const Vec3 pos_innovation = p_meas - at_meas.p;
   const int axes = params_.height_from_gps ? 3 : 2;
-  const bool vel_fused =
-      gate_all(kV, 3, vel_innovation, Vec3::Constant(vel_var), params_.gps_vel_gate);
+  const bool vel_fused = gate_all(kV, 3, vel_innovation, Vec3::Constant(vel_var), params_.gps_vel_gate);
   const bool pos_fused =
       gate_all(kP, axes, pos_innovation, Vec3(pos_var_h, pos_var_h, pos_var_v), params_.gps_pos_gate);
   constexpr double kGated = 1e6;  // already gated above

@@ -45,36 +45,36 @@
 namespace hilsim::autopilot {
 
 struct EstimatorParams {
-  double gyro_noise_rad_s = 0.015;         // EKF2_GYR_NOISE
-  double accel_noise_m_s2 = 0.35;          // EKF2_ACC_NOISE
-  double gyro_bias_noise_rad_s2 = 1e-3;    // EKF2_GYR_B_NOISE: random walk, rad/s per sqrt(s)
-  double accel_bias_noise_m_s3 = 3e-3;     // EKF2_ACC_B_NOISE: random walk, m/s^2 per sqrt(s)
-  double gps_pos_noise_m = 0.5;            // EKF2_GPS_P_NOISE (floor under eph)
-  double gps_vel_noise_m_s = 0.1;          // EKF2_GPS_V_NOISE
-  double baro_noise_m = 0.5;               // EKF2_BARO_NOISE
-  double heading_noise_rad = 0.3;          // EKF2_HEAD_NOISE
-  double range_noise_m = 0.1;              // EKF2_RNG_NOISE
-  double gps_delay_s = 0.0;                // EKF2_GPS_DELAY
-  double gps_pos_gate = 5.0;               // EKF2_GPS_P_GATE (sigma)
-  double gps_vel_gate = 5.0;               // EKF2_GPS_V_GATE
-  double baro_gate = 5.0;                  // EKF2_BARO_GATE
-  double heading_gate = 5.0;               // EKF2_HDG_GATE
-  double range_gate = 5.0;                 // EKF2_RNG_GATE
-  double require_eph_m = 3.0;              // EKF2_REQ_EPH
-  double require_epv_m = 5.0;              // EKF2_REQ_EPV
-  int require_satellites = 6;              // EKF2_REQ_NSATS
-  double require_gps_hold_s = 1.0;         // EKF2_REQ_GPS_H
-  bool height_from_gps = false;            // EKF2_HGT_REF = 1
-  bool range_aid = true;                   // EKF2_RNG_CTRL = 1
-  double range_aid_max_height_m = 5.0;     // EKF2_RNG_A_HMAX
-  double no_aid_timeout_s = 5.0;           // EKF2_NOAID_TOUT
+  double gyro_noise_rad_s = 0.015;  // EKF2_GYR_NOISE
+  double accel_noise_m_s2 = 0.35;  // EKF2_ACC_NOISE
+  double gyro_bias_noise_rad_s2 = 1e-3;  // EKF2_GYR_B_NOISE: random walk, rad/s per sqrt(s)
+  double accel_bias_noise_m_s3 = 3e-3;  // EKF2_ACC_B_NOISE: random walk, m/s^2 per sqrt(s)
+  double gps_pos_noise_m = 0.5;  // EKF2_GPS_P_NOISE (floor under eph)
+  double gps_vel_noise_m_s = 0.1;  // EKF2_GPS_V_NOISE
+  double baro_noise_m = 0.5;  // EKF2_BARO_NOISE
+  double heading_noise_rad = 0.3;  // EKF2_HEAD_NOISE
+  double range_noise_m = 0.1;  // EKF2_RNG_NOISE
+  double gps_delay_s = 0.0;  // EKF2_GPS_DELAY
+  double gps_pos_gate = 5.0;  // EKF2_GPS_P_GATE (sigma)
+  double gps_vel_gate = 5.0;  // EKF2_GPS_V_GATE
+  double baro_gate = 5.0;  // EKF2_BARO_GATE
+  double heading_gate = 5.0;  // EKF2_HDG_GATE
+  double range_gate = 5.0;  // EKF2_RNG_GATE
+  double require_eph_m = 3.0;  // EKF2_REQ_EPH
+  double require_epv_m = 5.0;  // EKF2_REQ_EPV
+  int require_satellites = 6;  // EKF2_REQ_NSATS
+  double require_gps_hold_s = 1.0;  // EKF2_REQ_GPS_H
+  bool height_from_gps = false;  // EKF2_HGT_REF = 1
+  bool range_aid = true;  // EKF2_RNG_CTRL = 1
+  double range_aid_max_height_m = 5.0;  // EKF2_RNG_A_HMAX
+  double no_aid_timeout_s = 5.0;  // EKF2_NOAID_TOUT
   // GPS velocity or position fusion failing (its innovations outside their
   // gate) this long while the GPS itself is healthy: the inertial solution
   // is what is wrong, so velocity and position are reset to the GPS and the
   // tilt and bias uncertainties reopened (EKF2 does the same after its own
   // timeout); must be below no_aid_timeout_s so the position stays valid
-  double gps_reset_timeout_s = 1.5;        // EKF2_GPS_RST_T
-  double align_time_s = 0.5;               // averaging at rest before the first estimate
+  double gps_reset_timeout_s = 1.5;  // EKF2_GPS_RST_T
+  double align_time_s = 0.5;  // averaging at rest before the first estimate
 };
 
 class Estimator {
@@ -101,15 +101,15 @@ class Estimator {
   // state
   bool aligned() const { return aligned_; }
   bool attitude_valid() const;
-  bool position_valid() const;     // GPS aiding, within the no-aid timeout
+  bool position_valid() const;  // GPS aiding, within the no-aid timeout
   bool origin_valid() const { return geodesy_.has_value(); }
   // aligned, attitude and position variances small (for the arming check)
   bool converged() const;
   const Vec3& p_ned_m() const { return p_; }
   const Vec3& v_ned_m_s() const { return v_; }
   const Quat& q_ned_body() const { return q_; }
-  const Vec3& omega_body_rad_s() const { return omega_; }   // bias-corrected gyro
-  const Vec3& a_ned_m_s2() const { return a_ned_; }        // kinematic acceleration
+  const Vec3& omega_body_rad_s() const { return omega_; }  // bias-corrected gyro
+  const Vec3& a_ned_m_s2() const { return a_ned_; }  // kinematic acceleration
   const Vec3& gyro_bias_rad_s() const { return bg_; }
   const Vec3& accel_bias_m_s2() const { return ba_; }
   const Cov& covariance() const { return P_; }

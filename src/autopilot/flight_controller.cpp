@@ -67,16 +67,26 @@ bool needs_position(FlightMode mode) {
 
 const char* to_string(FlightMode mode) {
   switch (mode) {
-    case FlightMode::kManual: return "Manual";
-    case FlightMode::kAltitude: return "Altitude";
-    case FlightMode::kPosition: return "Position";
-    case FlightMode::kHold: return "Hold";
-    case FlightMode::kTakeoff: return "Takeoff";
-    case FlightMode::kMission: return "Mission";
-    case FlightMode::kReturn: return "Return";
-    case FlightMode::kLand: return "Land";
-    case FlightMode::kOffboard: return "Offboard";
-    case FlightMode::kPrecisionLand: return "Precision land";
+    case FlightMode::kManual:
+      return "Manual";
+    case FlightMode::kAltitude:
+      return "Altitude";
+    case FlightMode::kPosition:
+      return "Position";
+    case FlightMode::kHold:
+      return "Hold";
+    case FlightMode::kTakeoff:
+      return "Takeoff";
+    case FlightMode::kMission:
+      return "Mission";
+    case FlightMode::kReturn:
+      return "Return";
+    case FlightMode::kLand:
+      return "Land";
+    case FlightMode::kOffboard:
+      return "Offboard";
+    case FlightMode::kPrecisionLand:
+      return "Precision land";
   }
   return "?";
 }
@@ -306,10 +316,12 @@ struct FlightController::Impl {
 
 void FlightController::Impl::declare_parameters() {
   auto real = [&](const char* name, double def, double min, double max, const char* desc) {
-    params.add(name, static_cast<float>(def), ParamType::kReal32, static_cast<float>(min), static_cast<float>(max), desc);
+    params.add(name, static_cast<float>(def), ParamType::kReal32, static_cast<float>(min), static_cast<float>(max),
+               desc);
   };
   auto integer = [&](const char* name, int def, int min, int max, const char* desc) {
-    params.add(name, static_cast<float>(def), ParamType::kInt32, static_cast<float>(min), static_cast<float>(max), desc);
+    params.add(name, static_cast<float>(def), ParamType::kInt32, static_cast<float>(min), static_cast<float>(max),
+               desc);
   };
   // rate loop (angular-acceleration units: the inertia makes them torques)
   real("MC_ROLLRATE_P", 18.0, 0.0, 100.0, "roll rate P ((rad/s^2)/(rad/s))");
@@ -745,7 +757,8 @@ void FlightController::Impl::mission_demand(Demand& d, double dt) {
   const NavCommand nav = mission.update(ctx, &ev);
   if (ev.skipped >= 0) status_text(kWarning, "Mission item " + std::to_string(ev.skipped) + ": " + ev.skipped_why);
   if (ev.reached >= 0) push_event(Event::kMissionItemReached, kInfo, "Mission item reached", ev.reached);
-  if (ev.current >= 0) push_event(Event::kMissionCurrent, kInfo, "Mission item " + std::to_string(ev.current), ev.current);
+  if (ev.current >= 0)
+    push_event(Event::kMissionCurrent, kInfo, "Mission item " + std::to_string(ev.current), ev.current);
   if (ev.finished) status_text(kInfo, landed ? "Mission finished, landed" : "Mission finished, loitering");
 
   const bool entering = nav.kind != nav_kind_prev || nav.seq != nav_seq_prev;
@@ -790,8 +803,10 @@ void FlightController::Impl::mission_demand(Demand& d, double dt) {
       if (entering) {
         begin_land();
         target_filter.reset();
-        if (nav.precision_land > 0) precland.start(p, t_s, nav.precision_land == 2);
-        else precland.stop();
+        if (nav.precision_land > 0)
+          precland.start(p, t_s, nav.precision_land == 2);
+        else
+          precland.stop();
       }
       if (precland.active()) {
         // fly to the item first, then look for the target
@@ -874,8 +889,10 @@ void FlightController::Impl::manual_demand(Demand& d, double dt) {
       manual_z_latched = true;
       hold_point.z() = p.z();
     }
-    if (manual_z_latched) d.sp.p_ned_m.z() = hold_point.z();
-    else d.sp.v_ned_m_s.z() = 0.0;
+    if (manual_z_latched)
+      d.sp.p_ned_m.z() = hold_point.z();
+    else
+      d.sp.v_ned_m_s.z() = 0.0;
   }
   d.wants_air = throttle > 0.65;
 
@@ -927,7 +944,8 @@ FlightController::Impl::Demand FlightController::Impl::navigate(double dt) {
     enter_mode(FlightMode::kHold);
     begin_hold(false);
   }
-  const bool manual_mode = mode == FlightMode::kManual || mode == FlightMode::kAltitude || mode == FlightMode::kPosition;
+  const bool manual_mode =
+      mode == FlightMode::kManual || mode == FlightMode::kAltitude || mode == FlightMode::kPosition;
   if (manual_mode && (!manual_valid || !fresh_or_newer(manual_rx_us, s.manual_timeout_s))) {
     if (estimator.position_valid()) {
       status_text(kWarning, "Manual control lost: holding position");
@@ -1289,7 +1307,8 @@ CommandOutcome FlightController::disarm(bool force) {
 CommandOutcome FlightController::takeoff(double altitude_rel_m) {
   Impl& m = *impl_;
   if (!m.armed) return {CommandResult::kTemporarilyRejected, "Takeoff denied: not armed"};
-  if (!m.estimator.position_valid()) return {CommandResult::kTemporarilyRejected, "Takeoff denied: no position estimate"};
+  if (!m.estimator.position_valid())
+    return {CommandResult::kTemporarilyRejected, "Takeoff denied: no position estimate"};
   const double alt = std::isfinite(altitude_rel_m) ? altitude_rel_m : m.s.takeoff_alt;
   if (alt <= 0.0) return {CommandResult::kDenied, "Takeoff denied: altitude must be above home"};
   const Vec3 p = m.estimator.p_ned_m();
@@ -1309,7 +1328,8 @@ CommandOutcome FlightController::land() {
 CommandOutcome FlightController::return_to_launch() {
   Impl& m = *impl_;
   if (!m.home_set) return {CommandResult::kTemporarilyRejected, "Return denied: no home position"};
-  if (!m.estimator.position_valid()) return {CommandResult::kTemporarilyRejected, "Return denied: no position estimate"};
+  if (!m.estimator.position_valid())
+    return {CommandResult::kTemporarilyRejected, "Return denied: no position estimate"};
   m.enter_mode(FlightMode::kReturn);
   m.begin_rtl();
   return {};
@@ -1325,7 +1345,8 @@ CommandOutcome FlightController::hold() {
 
 CommandOutcome FlightController::start_mission(int first_item) {
   Impl& m = *impl_;
-  if (!m.estimator.position_valid()) return {CommandResult::kTemporarilyRejected, "Mission denied: no position estimate"};
+  if (!m.estimator.position_valid())
+    return {CommandResult::kTemporarilyRejected, "Mission denied: no position estimate"};
   MissionFrame frame;
   frame.geodesy = m.estimator.geodesy();
   frame.home_alt_msl_m = m.home_alt;
@@ -1342,11 +1363,16 @@ CommandOutcome FlightController::set_mode(FlightMode mode) {
   Impl& m = *impl_;
   if (mode == m.mode && mode != FlightMode::kMission) return {};
   switch (mode) {
-    case FlightMode::kHold: return hold();
-    case FlightMode::kTakeoff: return takeoff(std::numeric_limits<double>::quiet_NaN());
-    case FlightMode::kMission: return start_mission(m.mission.finished() ? 0 : m.mission.current());
-    case FlightMode::kReturn: return return_to_launch();
-    case FlightMode::kLand: return land();
+    case FlightMode::kHold:
+      return hold();
+    case FlightMode::kTakeoff:
+      return takeoff(std::numeric_limits<double>::quiet_NaN());
+    case FlightMode::kMission:
+      return start_mission(m.mission.finished() ? 0 : m.mission.current());
+    case FlightMode::kReturn:
+      return return_to_launch();
+    case FlightMode::kLand:
+      return land();
     case FlightMode::kPrecisionLand:
       if (!m.estimator.position_valid()) {
         return {CommandResult::kTemporarilyRejected, "Precision land denied: no position estimate"};
@@ -1359,12 +1385,14 @@ CommandOutcome FlightController::set_mode(FlightMode mode) {
       if (!m.offboard.valid || !m.fresh_or_newer(m.offboard.rx_us, m.s.offboard_timeout_s)) {
         return {CommandResult::kTemporarilyRejected, "Offboard denied: no setpoints"};
       }
-      if (!m.estimator.position_valid()) return {CommandResult::kTemporarilyRejected, "Offboard denied: no position estimate"};
+      if (!m.estimator.position_valid())
+        return {CommandResult::kTemporarilyRejected, "Offboard denied: no position estimate"};
       m.enter_mode(FlightMode::kOffboard);
       m.offboard_hold = m.estimator.p_ned_m();
       return {};
     case FlightMode::kPosition:
-      if (!m.estimator.position_valid()) return {CommandResult::kTemporarilyRejected, "Position mode denied: no position estimate"};
+      if (!m.estimator.position_valid())
+        return {CommandResult::kTemporarilyRejected, "Position mode denied: no position estimate"};
       [[fallthrough]];
     case FlightMode::kAltitude:
     case FlightMode::kManual:
@@ -1412,7 +1440,8 @@ const std::vector<MissionItem>& FlightController::mission() const { return impl_
 
 CommandOutcome FlightController::set_current_mission_item(int seq) {
   Impl& m = *impl_;
-  if (!m.mission.set_current(seq)) return {CommandResult::kDenied, "Mission item " + std::to_string(seq) + " out of range"};
+  if (!m.mission.set_current(seq))
+    return {CommandResult::kDenied, "Mission item " + std::to_string(seq) + " out of range"};
   m.push_event(Event::kMissionCurrent, kInfo, "Mission item " + std::to_string(seq), seq);
   return {};
 }

@@ -93,7 +93,18 @@ struct ManualInput {
   double x = 0.0, y = 0.0, z = 0.5, r = 0.0;
 };
 
-enum class FlightMode { kManual, kAltitude, kPosition, kHold, kTakeoff, kMission, kReturn, kLand, kOffboard, kPrecisionLand };
+enum class FlightMode {
+  kManual,
+  kAltitude,
+  kPosition,
+  kHold,
+  kTakeoff,
+  kMission,
+  kReturn,
+  kLand,
+  kOffboard,
+  kPrecisionLand
+};
 enum class LandedState { kUndefined, kOnGround, kInAir, kTakeoff, kLanding };  // = MAV_LANDED_STATE values
 
 const char* to_string(FlightMode mode);
@@ -101,11 +112,11 @@ const char* to_string(FlightMode mode);
 struct MissionItem {  // MISSION_ITEM_INT as stored
   std::uint16_t seq = 0;
   std::uint16_t command = 16;  // MAV_CMD
-  int frame = 6;               // MAV_FRAME (GLOBAL_RELATIVE_ALT_INT)
+  int frame = 6;  // MAV_FRAME (GLOBAL_RELATIVE_ALT_INT)
   double param1 = 0.0, param2 = 0.0, param3 = 0.0;
   double param4 = std::numeric_limits<double>::quiet_NaN();  // NAV_WAYPOINT yaw (deg); NaN: along the track
   double lat_deg = 0.0, lon_deg = 0.0;  // for local frames: x, y (m)
-  double alt_m = 0.0;                   // for LOCAL_NED: z (m, down)
+  double alt_m = 0.0;  // for LOCAL_NED: z (m, down)
   bool autocontinue = true;
 };
 
@@ -121,7 +132,7 @@ struct Event {
   enum Kind { kStatusText, kMissionItemReached, kMissionCurrent, kLanded, kDisarmed, kArmed } kind = kStatusText;
   int severity = 6;  // MAV_SEVERITY (6 info, 4 warning, 3 error, 2 critical)
   std::string text;
-  int seq = -1;      // mission item for kMissionItemReached / kMissionCurrent
+  int seq = -1;  // mission item for kMissionItemReached / kMissionCurrent
   std::uint64_t t_us = 0;
 };
 
@@ -149,8 +160,8 @@ struct Status {
   int mission_current = 0;
   int mission_count = 0;
   bool mission_finished = false;
-  double battery_voltage_v = -1.0;    // no battery input: unknown (< 0)
-  int battery_remaining_pct = -1;     // -1: unknown
+  double battery_voltage_v = -1.0;  // no battery input: unknown (< 0)
+  int battery_remaining_pct = -1;  // -1: unknown
   double load_pct = 0.0;
   bool sensors_ok = false;
   std::uint32_t sensors_present_bits = 0, sensors_health_bits = 0;  // MAV_SYS_STATUS_SENSOR
@@ -162,8 +173,8 @@ struct Status {
   double yaw_setpoint_rad = 0.0;
   Quat attitude_setpoint = Quat::Identity();
   Vec3 rate_setpoint_body_rad_s = Vec3::Zero();
-  double thrust_setpoint = 0.0;       // normalised collective [0, 1]
-  double hover_thrust = 0.0;          // in use: MPC_THR_HOVER or the hover thrust estimate
+  double thrust_setpoint = 0.0;  // normalised collective [0, 1]
+  double hover_thrust = 0.0;  // in use: MPC_THR_HOVER or the hover thrust estimate
   bool landing_target_valid = false;
   Vec3 landing_target_ned_m = Vec3::Zero();
 };

@@ -38,8 +38,8 @@ const char* to_string(HilMode mode);
 
 struct HilLinkConfig {
   HilMode mode = HilMode::kLockstep;
-  std::uint8_t mav_type = 2;        // MAV_TYPE_QUADROTOR
-  int sensor_instance = 0;          // HIL_SENSOR / HIL_GPS id used
+  std::uint8_t mav_type = 2;  // MAV_TYPE_QUADROTOR
+  int sensor_instance = 0;  // HIL_SENSOR / HIL_GPS id used
   std::uint32_t ground_truth_interval_us = 5000;  // asked for on connect (not in HITL)
 };
 
@@ -74,8 +74,8 @@ class HilLink {
 
   struct Counters {
     std::uint64_t hil_sensor = 0, imu = 0, mag = 0, baro = 0, gps = 0, range = 0, flow = 0, ground_truth = 0;
-    std::uint64_t other_instance = 0;   // sensors of an instance not used
-    std::uint64_t time_regressions = 0; // HIL_SENSOR time_usec going backwards
+    std::uint64_t other_instance = 0;  // sensors of an instance not used
+    std::uint64_t time_regressions = 0;  // HIL_SENSOR time_usec going backwards
     std::uint64_t actuators_sent = 0;
   };
   const Counters& counters() const { return counters_; }

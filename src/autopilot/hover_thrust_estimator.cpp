@@ -26,8 +26,8 @@ bool HoverThrustEstimator::valid() const { return stddev() < 0.25 * params_.init
 
 double HoverThrustEstimator::accel_noise_m_s2() const { return std::sqrt(std::max(accel_var_, 0.0)); }
 
-bool HoverThrustEstimator::update(double vertical_thrust, double a_down, double v_down, double v_horizontal,
-                                  double dt, double g) {
+bool HoverThrustEstimator::update(double vertical_thrust, double a_down, double v_down, double v_horizontal, double dt,
+                                  double g) {
   if (!(dt > 0.0) || !std::isfinite(vertical_thrust) || !std::isfinite(a_down)) return false;
   // predict: a random walk
   p_ += params_.process_noise * params_.process_noise * dt;

@@ -18,15 +18,15 @@
 namespace hilsim::autopilot {
 
 struct HoverThrustEstimatorParams {
-  double hover_thrust = 0.5;           // MPC_THR_HOVER: the start and the centre of the range
-  double range = 0.2;                  // HTE_THR_RANGE
-  double process_noise = 0.0036;       // HTE_HT_NOISE (1/sqrt(s))
-  double initial_error = 0.1;          // HTE_HT_ERR_INIT (1 sigma)
-  double gate_sigma = 3.0;             // HTE_ACC_GATE
-  double max_vertical_speed_m_s = 2.0;     // HTE_VZ_THR: no update faster than this
+  double hover_thrust = 0.5;  // MPC_THR_HOVER: the start and the centre of the range
+  double range = 0.2;  // HTE_THR_RANGE
+  double process_noise = 0.0036;  // HTE_HT_NOISE (1/sqrt(s))
+  double initial_error = 0.1;  // HTE_HT_ERR_INIT (1 sigma)
+  double gate_sigma = 3.0;  // HTE_ACC_GATE
+  double max_vertical_speed_m_s = 2.0;  // HTE_VZ_THR: no update faster than this
   double max_horizontal_speed_m_s = 10.0;  // HTE_VXY_THR
-  double initial_accel_noise_m_s2 = 2.0;   // before the noise is learnt
-  double noise_time_constant_s = 2.0;      // of the learnt acceleration noise
+  double initial_accel_noise_m_s2 = 2.0;  // before the noise is learnt
+  double noise_time_constant_s = 2.0;  // of the learnt acceleration noise
 };
 
 class HoverThrustEstimator {
@@ -41,8 +41,8 @@ class HoverThrustEstimator {
   // one control cycle in the air: vertical thrust T_z (normalised), the
   // measured NED vertical acceleration (m/s^2), the velocity (m/s) and dt (s);
   // returns true when the measurement was fused
-  bool update(double vertical_thrust, double a_down_m_s2, double v_down_m_s, double v_horizontal_m_s,
-              double dt_s, double gravity_m_s2 = 9.80665);
+  bool update(double vertical_thrust, double a_down_m_s2, double v_down_m_s, double v_horizontal_m_s, double dt_s,
+              double gravity_m_s2 = 9.80665);
 
   double hover_thrust() const { return h_; }
   double stddev() const;

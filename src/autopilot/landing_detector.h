@@ -19,9 +19,9 @@
 namespace hilsim::autopilot {
 
 struct LandingDetectorParams {
-  double z_vel_max_m_s = 0.25;     // LNDMC_Z_VEL_MAX
-  double xy_vel_max_m_s = 1.5;     // LNDMC_XY_VEL_MAX
-  double trigger_time_s = 1.0;     // LNDMC_TRIG_TIME
+  double z_vel_max_m_s = 0.25;  // LNDMC_Z_VEL_MAX
+  double xy_vel_max_m_s = 1.5;  // LNDMC_XY_VEL_MAX
+  double trigger_time_s = 1.0;  // LNDMC_TRIG_TIME
   double low_thrust_threshold = 0.3;  // LNDMC_LOW_T_THR
   double ground_contact_time_s = 0.35;
 };
@@ -31,11 +31,11 @@ struct LandingDetectorInput {
   bool armed = false;
   Vec3 v_ned_m_s = Vec3::Zero();
   double z_ned_m = 0.0;
-  double thrust_sp = 0.0;          // normalised
+  double thrust_sp = 0.0;  // normalised
   double hover_thrust = 0.5;
   double thrust_min = 0.12;
   bool descent_requested = false;  // a landing or a downward setpoint
-  double descent_sp_m_s = 0.0;     // the descent speed asked for (down positive)
+  double descent_sp_m_s = 0.0;  // the descent speed asked for (down positive)
 };
 
 class LandingDetector {

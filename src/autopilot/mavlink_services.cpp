@@ -294,8 +294,8 @@ void MavlinkServices::broadcast_mission_current(int seq) {
   for (Link& l : links_) l.out.send(m);
 }
 
-void MavlinkServices::handle_command(int link, const CommandRequest& req, std::uint8_t sysid,
-                                     std::uint8_t compid, std::uint64_t t_us) {
+void MavlinkServices::handle_command(int link, const CommandRequest& req, std::uint8_t sysid, std::uint8_t compid,
+                                     std::uint64_t t_us) {
   ++counters_.commands;
   LinkOutbox& out = outbox(link);
   Link& l = links_.at(static_cast<std::size_t>(link));
@@ -346,9 +346,8 @@ void MavlinkServices::handle_command(int link, const CommandRequest& req, std::u
       statustext(severity, outcome.reason, link);
     }
     if (outcome.result != CommandResult::kUnsupported || !outcome.reason.empty()) {
-      log("command " + std::to_string(req.command) + " from " + std::to_string(sysid) + "/" +
-          std::to_string(compid) + " " + result_name(outcome.result) +
-          (outcome.reason.empty() ? std::string() : ": " + outcome.reason));
+      log("command " + std::to_string(req.command) + " from " + std::to_string(sysid) + "/" + std::to_string(compid) +
+          " " + result_name(outcome.result) + (outcome.reason.empty() ? std::string() : ": " + outcome.reason));
     }
   }
 }

@@ -101,8 +101,8 @@ class MavlinkServices {
 
   struct Counters {
     std::uint64_t frames_in = 0;
-    std::uint64_t not_for_us = 0;   // addressed to another system/component, or our own echo
-    std::uint64_t unhandled = 0;    // messages the services do not act on
+    std::uint64_t not_for_us = 0;  // addressed to another system/component, or our own echo
+    std::uint64_t unhandled = 0;  // messages the services do not act on
     std::uint64_t commands = 0;
     std::uint64_t commands_refused = 0;
   };

@@ -145,7 +145,7 @@ NavCommand MissionExecutor::update(const MissionContext& ctx, MissionStepEvents*
       if (!supported) {
         events->skipped = current_;
         events->skipped_why = item.command <= mav_cmd::kNavLast ? "navigation command not supported, skipped"
-                                                                 : "command not supported, skipped";
+                                                                : "command not supported, skipped";
         advance(ctx, events);
         continue;
       }
@@ -196,8 +196,8 @@ NavCommand MissionExecutor::update(const MissionContext& ctx, MissionStepEvents*
           cmd.p_ned_m = target_;
           return cmd;
         }
-        const double radius = item.param2 > 0.0 && item.command == mav_cmd::kNavWaypoint ? item.param2
-                                                                                         : params_.acceptance_radius_m;
+        const double radius =
+            item.param2 > 0.0 && item.command == mav_cmd::kNavWaypoint ? item.param2 : params_.acceptance_radius_m;
         if (!ctx.landed && std::hypot(d.x(), d.y()) < radius && reached_alt) {
           events->reached = current_;
           if (item.command == mav_cmd::kNavLoiterUnlim) {

@@ -66,7 +66,7 @@ struct MissionFrame {
   const geo::Geodesy* geodesy = nullptr;  // local origin; null: no global frames
   double home_alt_msl_m = 0.0;
   Vec3 home_ned_m = Vec3::Zero();
-  Vec3 current_ned_m = Vec3::Zero();      // for "here" coordinates
+  Vec3 current_ned_m = Vec3::Zero();  // for "here" coordinates
 };
 
 // the local NED position of an item; nullopt for an unsupported frame (or a
@@ -87,8 +87,8 @@ struct NavCommand {
 
 struct MissionParams {
   double acceptance_radius_m = 2.0;  // NAV_ACC_RAD
-  double alt_acceptance_m = 0.8;     // NAV_MC_ALT_RAD
-  double takeoff_alt_m = 2.5;        // MIS_TAKEOFF_ALT (above home)
+  double alt_acceptance_m = 0.8;  // NAV_MC_ALT_RAD
+  double takeoff_alt_m = 2.5;  // MIS_TAKEOFF_ALT (above home)
 };
 
 struct MissionContext {
@@ -100,10 +100,10 @@ struct MissionContext {
 
 // what one update() did (for MISSION_ITEM_REACHED, MISSION_CURRENT, STATUSTEXT)
 struct MissionStepEvents {
-  int reached = -1;          // item reached in this step
-  int current = -1;          // new current item
-  bool finished = false;     // the mission ended in this step
-  int skipped = -1;          // item skipped as unsupported
+  int reached = -1;  // item reached in this step
+  int current = -1;  // new current item
+  bool finished = false;  // the mission ended in this step
+  int skipped = -1;  // item skipped as unsupported
   const char* skipped_why = "";
 };
 

@@ -50,8 +50,8 @@ namespace hilsim::autopilot {
 
 struct MissionProtocolConfig {
   std::uint64_t item_timeout_us = 250000;  // mavlink.io: "Timeout (mission items): 250 ms"
-  int max_retries = 5;                     // mavlink.io: "Retries (max): 5"
-  std::size_t max_items = 1000;            // larger uploads: MAV_MISSION_NO_SPACE
+  int max_retries = 5;  // mavlink.io: "Retries (max): 5"
+  std::size_t max_items = 1000;  // larger uploads: MAV_MISSION_NO_SPACE
 };
 
 // the other end of a mission transfer
@@ -93,8 +93,8 @@ class MissionProtocol {
   struct Counters {
     std::uint64_t uploads_accepted = 0;
     std::uint64_t uploads_failed = 0;  // refused items or given up
-    std::uint64_t rerequests = 0;      // items requested again after a timeout
-    std::uint64_t items_sent = 0;      // MISSION_ITEM_INT answered on download
+    std::uint64_t rerequests = 0;  // items requested again after a timeout
+    std::uint64_t items_sent = 0;  // MISSION_ITEM_INT answered on download
   };
   const Counters& counters() const { return counters_; }
 

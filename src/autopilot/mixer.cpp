@@ -29,14 +29,14 @@ Mixer::Mixer(const Airframe& airframe) : airframe_(airframe) {
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(b, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd s = svd.singularValues();
   if (s.size() < 4 || s(3) < 1e-9 * s(0)) {
-    throw std::invalid_argument("airframe '" + airframe_.name + "': rotor geometry cannot control roll, pitch, yaw and thrust");
+    throw std::invalid_argument("airframe '" + airframe_.name +
+                                "': rotor geometry cannot control roll, pitch, yaw and thrust");
   }
   const Eigen::MatrixXd pinv = svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
   for (int i = 0; i < n_; ++i) allocation_[static_cast<std::size_t>(i)] = pinv.row(i).transpose();
 }
 
-MixerResult Mixer::mix_thrusts(const Vec3& torque_body_n_m, double thrust_n,
-                               std::array<double, kMaxRotors>& f) const {
+MixerResult Mixer::mix_thrusts(const Vec3& torque_body_n_m, double thrust_n, std::array<double, kMaxRotors>& f) const {
   MixerResult result;
   std::array<double, kMaxRotors> t{}, c{}, rp{}, yaw{};
   // the collective can be at most what the rotors give together

@@ -27,8 +27,8 @@ namespace hilsim::autopilot {
 
 struct MixerResult {
   double roll_pitch_scale = 1.0;  // fraction of the roll/pitch torque delivered
-  double yaw_scale = 1.0;         // fraction of the yaw torque delivered
-  double thrust_n = 0.0;          // collective delivered (before the final clamp)
+  double yaw_scale = 1.0;  // fraction of the yaw torque delivered
+  double thrust_n = 0.0;  // collective delivered (before the final clamp)
   bool saturated() const { return roll_pitch_scale < 1.0 || yaw_scale < 1.0; }
 };
 
@@ -57,7 +57,7 @@ class Mixer {
   int n_ = 0;
   double f_min_ = 0.0, f_max_ = 0.0;
   std::array<Vec4, kMaxRotors> effectiveness_{};  // column i of B
-  std::array<Vec4, kMaxRotors> allocation_{};     // row i of B+ (rotor i's share of each axis)
+  std::array<Vec4, kMaxRotors> allocation_{};  // row i of B+ (rotor i's share of each axis)
 };
 
 }  // namespace hilsim::autopilot

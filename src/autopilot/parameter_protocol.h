@@ -55,9 +55,9 @@ class ParameterProtocol {
   bool on_request_read(const mavlink::ParamRequestRead& msg, LinkOutbox& out) const;
 
   struct SetResult {
-    int index = -1;       // -1: unknown parameter
-    bool applied = false; // ParameterSet::set accepted it
-    std::string error;    // why not
+    int index = -1;  // -1: unknown parameter
+    bool applied = false;  // ParameterSet::set accepted it
+    std::string error;  // why not
   };
   SetResult on_set(const mavlink::ParamSet& msg);
 

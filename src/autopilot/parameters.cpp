@@ -26,8 +26,8 @@ std::size_t ParameterSet::add(std::string name, float default_value, ParamType t
   if (index_of(name) >= 0) throw std::invalid_argument("parameter '" + name + "' declared twice");
   if (!(min <= max)) throw std::invalid_argument("parameter '" + name + "': min > max");
   if (!(default_value >= min && default_value <= max)) {
-    throw std::invalid_argument("parameter '" + name + "': default " + format_value(default_value) +
-                                " is outside [" + format_value(min) + ", " + format_value(max) + "]");
+    throw std::invalid_argument("parameter '" + name + "': default " + format_value(default_value) + " is outside [" +
+                                format_value(min) + ", " + format_value(max) + "]");
   }
   if (type == ParamType::kInt32 && std::nearbyint(default_value) != default_value) {
     throw std::invalid_argument("parameter '" + name + "': INT32 default is not an integer");

@@ -48,8 +48,7 @@ class ParameterSet {
 
   // declare a parameter (at set-up); throws std::invalid_argument for a
   // duplicate or over-long name, min > max, or a default outside [min, max]
-  std::size_t add(std::string name, float default_value, ParamType type, float min, float max,
-                  std::string description);
+  std::size_t add(std::string name, float default_value, ParamType type, float min, float max, std::string description);
 
   std::size_t size() const { return params_.size(); }
   // throws std::out_of_range

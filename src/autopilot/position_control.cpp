@@ -18,8 +18,8 @@ Quat attitude_from_body_z(const Vec3& body_z_in, double yaw) {
   return Quat(r).normalized();
 }
 
-PositionControlOutput PositionControl::update(const PositionSetpoint& sp, const Vec3& p, const Vec3& v,
-                                              const Vec3& a, double dt, bool integrate) {
+PositionControlOutput PositionControl::update(const PositionSetpoint& sp, const Vec3& p, const Vec3& v, const Vec3& a,
+                                              double dt, bool integrate) {
   PositionControlOutput out;
 
   // position P -> velocity setpoint, with the feed-forward
@@ -93,10 +93,12 @@ PositionControlOutput PositionControl::update(const PositionSetpoint& sp, const 
     body_z = Vec3(body_z.x() / h * s, body_z.y() / h * s, cos_max);
   }
   // the horizontal acceleration the limited tilt gives (for the anti-windup)
-  const Vec3 acc_xy_achieved(-body_z.x() / body_z.z() * kStandardGravity, -body_z.y() / body_z.z() * kStandardGravity, 0.0);
+  const Vec3 acc_xy_achieved(-body_z.x() / body_z.z() * kStandardGravity, -body_z.y() / body_z.z() * kStandardGravity,
+                             0.0);
 
   // collective: hover thrust gives 1 g; project onto the body axis
-  const double thrust_max = std::isfinite(sp.thrust_max) ? std::min(sp.thrust_max, params_.thrust_max) : params_.thrust_max;
+  const double thrust_max =
+      std::isfinite(sp.thrust_max) ? std::min(sp.thrust_max, params_.thrust_max) : params_.thrust_max;
   const double thrust_min = std::min(params_.thrust_min, thrust_max);
   const double thrust_vertical = (kStandardGravity - acc_sp.z()) * hover_thrust_ / kStandardGravity;
   double thrust = thrust_vertical / body_z.z();
@@ -116,8 +118,8 @@ PositionControlOutput PositionControl::update(const PositionSetpoint& sp, const 
     const bool stop_up = thrust_unclamped >= thrust_max && v_err.z() < 0.0;
     const bool stop_down = thrust_unclamped <= thrust_min && v_err.z() > 0.0;
     if (!stop_up && !stop_down) {
-      integral_.z() = std::clamp(integral_.z() + params_.z_vel_i * v_err.z() * dt, -0.6 * kStandardGravity,
-                                 0.6 * kStandardGravity);
+      integral_.z() =
+          std::clamp(integral_.z() + params_.z_vel_i * v_err.z() * dt, -0.6 * kStandardGravity, 0.6 * kStandardGravity);
     }
   }
 

@@ -27,41 +27,41 @@
 namespace hilsim::autopilot {
 
 struct PositionControlParams {
-  double xy_p = 1.2;             // MPC_XY_P (1/s)
-  double z_p = 1.0;              // MPC_Z_P
-  double xy_vel_p = 3.0;         // MPC_XY_VEL_P_ACC (1/s)
-  double xy_vel_i = 1.5;         // MPC_XY_VEL_I_ACC (1/s^2)
-  double xy_vel_d = 0.3;         // MPC_XY_VEL_D_ACC (-)
-  double z_vel_p = 4.0;          // MPC_Z_VEL_P_ACC
-  double z_vel_i = 2.0;          // MPC_Z_VEL_I_ACC
-  double z_vel_d = 0.0;          // MPC_Z_VEL_D_ACC
+  double xy_p = 1.2;  // MPC_XY_P (1/s)
+  double z_p = 1.0;  // MPC_Z_P
+  double xy_vel_p = 3.0;  // MPC_XY_VEL_P_ACC (1/s)
+  double xy_vel_i = 1.5;  // MPC_XY_VEL_I_ACC (1/s^2)
+  double xy_vel_d = 0.3;  // MPC_XY_VEL_D_ACC (-)
+  double z_vel_p = 4.0;  // MPC_Z_VEL_P_ACC
+  double z_vel_i = 2.0;  // MPC_Z_VEL_I_ACC
+  double z_vel_d = 0.0;  // MPC_Z_VEL_D_ACC
   double tilt_max_rad = 45.0 * kDegToRad;  // MPC_TILTMAX_AIR
-  double thrust_min = 0.12;      // MPC_THR_MIN
-  double thrust_max = 1.0;       // MPC_THR_MAX
-  double acc_hor_m_s2 = 3.0;     // MPC_ACC_HOR
-  double acc_up_m_s2 = 4.0;      // MPC_ACC_UP_MAX
-  double acc_down_m_s2 = 3.0;    // MPC_ACC_DOWN_MAX
+  double thrust_min = 0.12;  // MPC_THR_MIN
+  double thrust_max = 1.0;  // MPC_THR_MAX
+  double acc_hor_m_s2 = 3.0;  // MPC_ACC_HOR
+  double acc_up_m_s2 = 4.0;  // MPC_ACC_UP_MAX
+  double acc_down_m_s2 = 3.0;  // MPC_ACC_DOWN_MAX
 };
 
 struct PositionSetpoint {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   Vec3 p_ned_m = Vec3::Constant(kNone);
-  Vec3 v_ned_m_s = Vec3::Constant(kNone);     // feed-forward
-  Vec3 a_ned_m_s2 = Vec3::Zero();             // feed-forward
+  Vec3 v_ned_m_s = Vec3::Constant(kNone);  // feed-forward
+  Vec3 a_ned_m_s2 = Vec3::Zero();  // feed-forward
   double yaw_rad = 0.0;
-  double yaw_rate_rad_s = 0.0;                // feed-forward about NED z
-  double speed_xy_max_m_s = 5.0;              // this mode's horizontal limit
+  double yaw_rate_rad_s = 0.0;  // feed-forward about NED z
+  double speed_xy_max_m_s = 5.0;  // this mode's horizontal limit
   double speed_up_max_m_s = 3.0;
   double speed_down_max_m_s = 1.5;
-  double tilt_max_rad = kNone;                // NaN: the parameter
-  double thrust_max = kNone;                  // NaN: the parameter (takeoff / touchdown ramps lower it)
+  double tilt_max_rad = kNone;  // NaN: the parameter
+  double thrust_max = kNone;  // NaN: the parameter (takeoff / touchdown ramps lower it)
 };
 
 struct PositionControlOutput {
-  Vec3 v_sp_ned_m_s = Vec3::Zero();    // after limits and slew
-  Vec3 a_sp_ned_m_s2 = Vec3::Zero();   // asked of the thrust
+  Vec3 v_sp_ned_m_s = Vec3::Zero();  // after limits and slew
+  Vec3 a_sp_ned_m_s2 = Vec3::Zero();  // asked of the thrust
   Quat q_sp = Quat::Identity();
-  double thrust = 0.0;                 // normalised collective
+  double thrust = 0.0;  // normalised collective
   bool thrust_saturated = false;
 };
 
@@ -86,7 +86,7 @@ class PositionControl {
   PositionControlParams params_;
   double hover_thrust_ = 0.5;
   Vec3 v_sp_prev_ = Vec3::Zero();
-  Vec3 integral_ = Vec3::Zero();   // velocity integrator (m/s^2)
+  Vec3 integral_ = Vec3::Zero();  // velocity integrator (m/s^2)
 };
 
 // attitude whose body z axis is body_z_ned and whose heading is yaw

@@ -35,8 +35,8 @@ void PrecisionLanding::start(const Vec3& p, double t_s, bool required) {
   last_target_ned_m_ = p;
 }
 
-PrecisionLanding::Output PrecisionLanding::update(const Vec3& p, const Vec3& v, double distance_to_ground_m,
-                                                  double t_s, const LandingTargetFilter& target) {
+PrecisionLanding::Output PrecisionLanding::update(const Vec3& p, const Vec3& v, double distance_to_ground_m, double t_s,
+                                                  const LandingTargetFilter& target) {
   Output out;
   const bool visible = target.valid(t_s, params_.target_timeout_s);
   if (visible) last_target_ned_m_ = target.position_ned_m();
@@ -111,12 +111,18 @@ PrecisionLanding::Output PrecisionLanding::update(const Vec3& p, const Vec3& v, 
 
 const char* to_string(PrecisionLanding::Phase phase) {
   switch (phase) {
-    case PrecisionLanding::Phase::kIdle: return "idle";
-    case PrecisionLanding::Phase::kSearch: return "search";
-    case PrecisionLanding::Phase::kHorizontalApproach: return "horizontal approach";
-    case PrecisionLanding::Phase::kDescend: return "descend above target";
-    case PrecisionLanding::Phase::kFinalApproach: return "final approach";
-    case PrecisionLanding::Phase::kFallback: return "fallback land";
+    case PrecisionLanding::Phase::kIdle:
+      return "idle";
+    case PrecisionLanding::Phase::kSearch:
+      return "search";
+    case PrecisionLanding::Phase::kHorizontalApproach:
+      return "horizontal approach";
+    case PrecisionLanding::Phase::kDescend:
+      return "descend above target";
+    case PrecisionLanding::Phase::kFinalApproach:
+      return "final approach";
+    case PrecisionLanding::Phase::kFallback:
+      return "fallback land";
   }
   return "?";
 }

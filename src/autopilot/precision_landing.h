@@ -31,7 +31,7 @@ namespace hilsim::autopilot {
 
 struct LandingTargetFilterParams {
   double measurement_uncertainty = 0.02;  // LTEST_MEAS_UNC (m per m of distance, 1 sigma)
-  double position_drift_m_s = 0.05;       // random walk of the target in the local frame (m/sqrt(s))
+  double position_drift_m_s = 0.05;  // random walk of the target in the local frame (m/sqrt(s))
 };
 
 class LandingTargetFilter {
@@ -57,10 +57,10 @@ class LandingTargetFilter {
 };
 
 struct PrecisionLandingParams {
-  double target_timeout_s = 5.0;       // PLD_BTOUT
-  double acceptance_radius_m = 0.2;    // PLD_HACC_RAD
-  double final_approach_alt_m = 0.1;   // PLD_FAPPR_ALT
-  double search_timeout_s = 10.0;      // PLD_SRCH_TOUT
+  double target_timeout_s = 5.0;  // PLD_BTOUT
+  double acceptance_radius_m = 0.2;  // PLD_HACC_RAD
+  double final_approach_alt_m = 0.1;  // PLD_FAPPR_ALT
+  double search_timeout_s = 10.0;  // PLD_SRCH_TOUT
 };
 
 class PrecisionLanding {
@@ -74,8 +74,8 @@ class PrecisionLanding {
 
   struct Output {
     Vec3 p_xy_ned_m = Vec3::Zero();  // horizontal setpoint (z unused)
-    bool descend = false;            // false: hold the altitude
-    double descent_scale = 1.0;      // fraction of the landing descent speed
+    bool descend = false;  // false: hold the altitude
+    double descent_scale = 1.0;  // fraction of the landing descent speed
   };
   Output update(const Vec3& p_ned_m, const Vec3& v_ned_m_s, double distance_to_ground_m, double t_s,
                 const LandingTargetFilter& target);

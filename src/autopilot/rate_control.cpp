@@ -18,8 +18,8 @@ Vec3 RateControl::update(const Vec3& rate_sp, const Vec3& rate, double dt, bool 
   last_rate_ = rate;
   have_last_ = true;
 
-  const Vec3 out = params_.p.cwiseProduct(error) + integral_ - params_.d.cwiseProduct(d_rate_) +
-                   params_.ff.cwiseProduct(rate_sp);
+  const Vec3 out =
+      params_.p.cwiseProduct(error) + integral_ - params_.d.cwiseProduct(d_rate_) + params_.ff.cwiseProduct(rate_sp);
 
   // integrate; when saturated only let the integrator shrink
   if (integrate && dt > 0.0) {
@@ -27,7 +27,8 @@ Vec3 RateControl::update(const Vec3& rate_sp, const Vec3& rate, double dt, bool 
       const bool saturated = axis < 2 ? saturated_rp_ : saturated_yaw_;
       const double step = params_.i(axis) * error(axis) * dt;
       if (saturated && step * integral_(axis) > 0.0) continue;
-      integral_(axis) = std::clamp(integral_(axis) + step, -params_.integrator_limit(axis), params_.integrator_limit(axis));
+      integral_(axis) =
+          std::clamp(integral_(axis) + step, -params_.integrator_limit(axis), params_.integrator_limit(axis));
     }
   }
   return out;

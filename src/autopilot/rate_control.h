@@ -15,12 +15,12 @@
 namespace hilsim::autopilot {
 
 struct RateControlParams {
-  Vec3 p = Vec3(18.0, 18.0, 8.0);     // MC_ROLLRATE_P ... (rad/s^2 per rad/s)
-  Vec3 i = Vec3(8.0, 8.0, 3.0);       // MC_ROLLRATE_I ... (rad/s^2 per rad)
-  Vec3 d = Vec3(0.25, 0.25, 0.0);     // MC_ROLLRATE_D ... (rad/s^2 per rad/s^2)
-  Vec3 ff = Vec3::Zero();             // MC_ROLLRATE_FF ...
+  Vec3 p = Vec3(18.0, 18.0, 8.0);  // MC_ROLLRATE_P ... (rad/s^2 per rad/s)
+  Vec3 i = Vec3(8.0, 8.0, 3.0);  // MC_ROLLRATE_I ... (rad/s^2 per rad)
+  Vec3 d = Vec3(0.25, 0.25, 0.0);  // MC_ROLLRATE_D ... (rad/s^2 per rad/s^2)
+  Vec3 ff = Vec3::Zero();  // MC_ROLLRATE_FF ...
   Vec3 integrator_limit = Vec3(10.0, 10.0, 5.0);  // MC_RR_INT_LIM ... (rad/s^2)
-  double d_cutoff_hz = 30.0;          // IMU_DGYRO_CUTOFF
+  double d_cutoff_hz = 30.0;  // IMU_DGYRO_CUTOFF
 };
 
 class RateControl {

@@ -432,7 +432,7 @@ bool write_telemetry(std::uint32_t msgid, const TelemetryInput& in, const Vehicl
 
 const std::array<std::uint32_t, TelemetryStreams::kStreamCount>& TelemetryStreams::stream_ids() {
   static constexpr std::array<std::uint32_t, kStreamCount> kIds{
-      kIdHeartbeat, kIdSysStatus,   kIdGpsRaw,   kIdAttitude, kIdAttitudeQ, kIdLocalPos,
+      kIdHeartbeat, kIdSysStatus,      kIdGpsRaw,    kIdAttitude, kIdAttitudeQ, kIdLocalPos,
       kIdGlobalPos, kIdMissionCurrent, kIdPosTarget, kIdVersion,  kIdHome,      kIdExtState};
   return kIds;
 }

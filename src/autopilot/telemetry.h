@@ -58,7 +58,7 @@ struct VehicleIdentity {
   std::uint8_t sysid = 1;
   std::uint8_t compid = 1;
   std::uint8_t mav_type = 2;  // MAV_TYPE_QUADROTOR
-  bool hil = false;           // HITL: MAV_MODE_FLAG_HIL_ENABLED in base_mode
+  bool hil = false;  // HITL: MAV_MODE_FLAG_HIL_ENABLED in base_mode
   // the PX4 version whose interface this follows (major.minor.patch, release type 255)
   std::uint32_t flight_sw_version = (1u << 24) | (15u << 16) | (0u << 8) | 255u;
   std::uint64_t uid = 0;  // 0: derived from sysid

@@ -38,8 +38,8 @@ void TimingProbe::record(TimeNs t_sns_ns, TimeNs t_c_ns, TimeNs t_cs_ns) {
 void TimingProbe::flush() {
   for (std::size_t i = 0; i < used_; ++i) {
     const Row& r = rows_[i];
-    if (std::fprintf(file_, "%" PRIu64 ",%" PRId64 ",%" PRId64 ",%" PRId64 "\n", r.k, r.t_sns_ns, r.t_c_ns,
-                     r.t_cs_ns) < 0) {
+    if (std::fprintf(file_, "%" PRIu64 ",%" PRId64 ",%" PRId64 ",%" PRId64 "\n", r.k, r.t_sns_ns, r.t_c_ns, r.t_cs_ns) <
+        0) {
       ++write_errors_;
     }
   }

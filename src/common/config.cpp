@@ -35,8 +35,8 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::string& s
   try {
     return ConfigNode(YAML::Load(text), std::make_shared<const std::string>(source_name), "");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
 }
 
@@ -103,10 +103,14 @@ T ConfigNode::as() const {
   try {
     return node_.as<T>();
   } catch (const YAML::Exception&) {
-    if constexpr (std::is_same_v<T, bool>) fail("expected true or false, got '" + node_.Scalar() + "'");
-    else if constexpr (std::is_floating_point_v<T>) fail("expected a number, got '" + node_.Scalar() + "'");
-    else if constexpr (std::is_integral_v<T>) fail("expected an integer, got '" + node_.Scalar() + "'");
-    else fail("cannot convert '" + node_.Scalar() + "'");
+    if constexpr (std::is_same_v<T, bool>)
+      fail("expected true or false, got '" + node_.Scalar() + "'");
+    else if constexpr (std::is_floating_point_v<T>)
+      fail("expected a number, got '" + node_.Scalar() + "'");
+    else if constexpr (std::is_integral_v<T>)
+      fail("expected an integer, got '" + node_.Scalar() + "'");
+    else
+      fail("cannot convert '" + node_.Scalar() + "'");
   }
 }
 

@@ -60,8 +60,7 @@ class ConfigNode {
   std::string get_choice(const std::string& key, const std::string& fallback,
                          const std::vector<std::string>& allowed) const;
   // a fixed-length list of numbers, e.g. a vector `[0.1, 0.2, 0.0]`
-  std::vector<double> get_vector(const std::string& key, std::size_t length,
-                                 const std::vector<double>& fallback) const;
+  std::vector<double> get_vector(const std::string& key, std::size_t length, const std::vector<double>& fallback) const;
   // check that every key of this map is in `allowed` (catches typos)
   void expect_keys(const std::vector<std::string>& allowed) const;
 

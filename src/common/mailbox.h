@@ -55,8 +55,8 @@ class Mailbox {
   static constexpr std::uint8_t kFresh = 0x4;
   static constexpr std::uint8_t kIndex = 0x3;
   T buffers_[3]{};
-  std::uint8_t back_ = 0;    // owned by the writer
-  std::uint8_t front_ = 1;   // owned by the reader
+  std::uint8_t back_ = 0;  // owned by the writer
+  std::uint8_t front_ = 1;  // owned by the reader
   std::atomic<std::uint8_t> middle_{2};
   std::uint64_t writes_ = 0;
 };

@@ -35,8 +35,12 @@ class SpscQueue {
   std::size_t capacity() const { return mask_ + 1; }
 
   // producer side
-  bool push(const T& value) { return emplace_with([&](T& slot) { slot = value; }); }
-  bool push(T&& value) { return emplace_with([&](T& slot) { slot = std::move(value); }); }
+  bool push(const T& value) {
+    return emplace_with([&](T& slot) { slot = value; });
+  }
+  bool push(T&& value) {
+    return emplace_with([&](T& slot) { slot = std::move(value); });
+  }
   // fill the slot in place (avoids a copy of large frames); `fill(T&)`
   template <typename Fill>
   bool emplace_with(Fill&& fill) {
@@ -68,9 +72,7 @@ class SpscQueue {
     return true;
   }
   // approximate from either side
-  std::size_t size() const {
-    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
-  }
+  std::size_t size() const { return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire); }
   bool empty() const { return size() == 0; }
 
  private:

@@ -27,9 +27,11 @@ Geodesy::Geodesy(const GeodeticPosition& origin) : origin_(origin) {
   const double lat = origin.lat_deg * kDegToRad;
   const double lon = origin.lon_deg * kDegToRad;
   const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
+  // clang-format off
   r_ecef_ned_ << -sl * co, -so, -cl * co,
                  -sl * so, co, -cl * so,
                  cl, 0.0, -sl;
+  // clang-format on
 }
 
 Vec3 Geodesy::ned_from_geodetic(const GeodeticPosition& position) const {

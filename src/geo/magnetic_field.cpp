@@ -47,7 +47,8 @@ MagneticModelCoefficients parse_wmm_cof(const std::string& text, const std::stri
     double g = 0, h = 0, gd = 0, hd = 0;
     if (!(fields >> n >> m >> g >> h >> gd >> hd)) fail("expected 'n m g h g_dot h_dot'");
     if (n < 1 || n > kN || m < 0 || m > n)
-      fail("degree/order (" + std::to_string(n) + ", " + std::to_string(m) + ") out of range (n in [1, 12], 0 <= m <= n)");
+      fail("degree/order (" + std::to_string(n) + ", " + std::to_string(m) +
+           ") out of range (n in [1, 12], 0 <= m <= n)");
     c.g_nt[n][m] = g;
     c.h_nt[n][m] = h;
     c.g_dot_nt_yr[n][m] = gd;

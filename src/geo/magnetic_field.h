@@ -25,11 +25,11 @@ inline constexpr double kNanoteslaPerGauss = 1e5;
 struct MagneticModelCoefficients {
   static constexpr int kMaxDegree = 12;
   using Table = std::array<std::array<double, kMaxDegree + 1>, kMaxDegree + 1>;  // [n][m]
-  std::string model_name;    // e.g. "WMM-2025"
+  std::string model_name;  // e.g. "WMM-2025"
   std::string release_date;  // as in the header line
-  double epoch_year = 0.0;   // decimal year of the coefficients
+  double epoch_year = 0.0;  // decimal year of the coefficients
   int max_degree = 0;
-  Table g_nt{}, h_nt{};             // main field (nT)
+  Table g_nt{}, h_nt{};  // main field (nT)
   Table g_dot_nt_yr{}, h_dot_nt_yr{};  // secular variation (nT/year)
 };
 

@@ -48,17 +48,17 @@ class Reactor;
 // TcpServerEndpoint every counter is the sum over its clients (current and
 // gone), except tx_dropped_no_peer, which counts send() with no client.
 struct EndpointStats {
-  std::uint64_t rx_bytes = 0;            // bytes received
-  std::uint64_t rx_packets = 0;          // datagrams (UDP) or reads (stream) delivered
-  std::uint64_t tx_bytes = 0;            // bytes handed to the OS
-  std::uint64_t tx_frames = 0;           // frames completely handed to the OS
-  std::uint64_t tx_queued = 0;           // frames accepted by send()
-  std::uint64_t tx_dropped_full = 0;     // refused: queue full (or frame larger than the queue)
+  std::uint64_t rx_bytes = 0;  // bytes received
+  std::uint64_t rx_packets = 0;  // datagrams (UDP) or reads (stream) delivered
+  std::uint64_t tx_bytes = 0;  // bytes handed to the OS
+  std::uint64_t tx_frames = 0;  // frames completely handed to the OS
+  std::uint64_t tx_queued = 0;  // frames accepted by send()
+  std::uint64_t tx_dropped_full = 0;  // refused: queue full (or frame larger than the queue)
   std::uint64_t tx_dropped_no_peer = 0;  // refused: not connected / no peer learned yet
-  std::uint64_t tx_discarded = 0;        // accepted, then thrown away because the link closed
-  std::uint64_t tx_errors = 0;           // write errors (and empty frames)
-  std::uint64_t rx_errors = 0;           // read errors, bad datagrams, failed accepts
-  std::uint64_t refused_clients = 0;     // TCP server: clients beyond tcp_max_clients, closed at once
+  std::uint64_t tx_discarded = 0;  // accepted, then thrown away because the link closed
+  std::uint64_t tx_errors = 0;  // write errors (and empty frames)
+  std::uint64_t rx_errors = 0;  // read errors, bad datagrams, failed accepts
+  std::uint64_t refused_clients = 0;  // TCP server: clients beyond tcp_max_clients, closed at once
 };
 
 // Settings shared by all endpoints; each kind uses the fields named for it.
@@ -66,8 +66,8 @@ struct EndpointConfig {
   std::size_t tx_queue_frames = 256;
   std::size_t tx_queue_bytes = 64 * 1024;
   std::size_t rx_buffer_bytes = 64 * 1024;  // one read / one datagram at most
-  int socket_send_buffer_bytes = 0;         // SO_SNDBUF; 0: OS default
-  int socket_receive_buffer_bytes = 0;      // SO_RCVBUF; 0: OS default
+  int socket_send_buffer_bytes = 0;  // SO_SNDBUF; 0: OS default
+  int socket_receive_buffer_bytes = 0;  // SO_RCVBUF; 0: OS default
   // UDP server
   std::size_t udp_max_peers = 16;  // a new peer beyond this replaces the least recently seen
   TimeNs udp_peer_timeout_ns = 0;  // forget peers silent this long; 0: never

@@ -81,8 +81,7 @@ EndpointSpec parse_endpoint_spec(const std::string& text) {
   const std::string rest = body.substr(colon + 1);
   const auto last = rest.rfind(':');
   if (last == std::string::npos) {
-    if (spec.kind == EndpointKind::kSerial)
-      fail("expected serial:DEVICE:BAUD, got no ':' after the device");
+    if (spec.kind == EndpointKind::kSerial) fail("expected serial:DEVICE:BAUD, got no ':' after the device");
     fail(std::string("expected ") + kind_text + ":HOST:PORT, got no ':' before the port");
   }
   const std::string where = rest.substr(0, last);

@@ -30,9 +30,9 @@ enum class EndpointKind { kUdpServer, kUdpClient, kTcpServer, kTcpClient, kSeria
 
 struct EndpointSpec {
   EndpointKind kind = EndpointKind::kUdpServer;
-  std::string host;        // network kinds
+  std::string host;  // network kinds
   std::uint16_t port = 0;  // network kinds
-  std::string device;      // serial
+  std::string device;  // serial
   std::uint32_t baud = 0;  // serial
   std::string name;
 };
@@ -44,7 +44,6 @@ EndpointSpec parse_endpoint_spec(const std::string& text);
 // back to the canonical text (without the name)
 std::string format_endpoint_spec(const EndpointSpec& spec);
 // make the endpoint (a TcpServerEndpoint for tcp-server); throws IoError
-std::unique_ptr<Endpoint> make_endpoint(Reactor& reactor, const EndpointSpec& spec,
-                                        const EndpointConfig& config = {});
+std::unique_ptr<Endpoint> make_endpoint(Reactor& reactor, const EndpointSpec& spec, const EndpointConfig& config = {});
 
 }  // namespace hilsim::io

@@ -133,8 +133,7 @@ TimerId Reactor::add_timer(TimeNs period_ns, std::function<void()> callback) {
 }
 
 TimerId Reactor::add_timer_at(TimeNs first_ns, TimeNs period_ns, std::function<void()> callback) {
-  if (period_ns <= 0)
-    throw IoError("reactor: add_timer_at: period must be > 0 ns, got " + std::to_string(period_ns));
+  if (period_ns <= 0) throw IoError("reactor: add_timer_at: period must be > 0 ns, got " + std::to_string(period_ns));
   return add_timer_impl(first_ns, period_ns, std::move(callback));
 }
 
@@ -171,8 +170,7 @@ void Reactor::destroy_retired() {
 
 void Reactor::drain_wakeup() {
   std::uint64_t value = 0;
-  while (read(wakeup_fd_, &value, sizeof value) > 0) {
-  }
+  while (read(wakeup_fd_, &value, sizeof value) > 0) {}
 }
 
 int Reactor::run_once(int timeout_ms) {
@@ -196,8 +194,7 @@ int Reactor::run_once(int timeout_ms) {
     // re-read the pointer before each handler: the previous one may have removed it
     if (flags & EPOLLIN) static_cast<Pollable*>(ev.data.ptr)->handle_read();
     if ((flags & EPOLLOUT) && ev.data.ptr != nullptr) static_cast<Pollable*>(ev.data.ptr)->handle_canwrite();
-    if ((flags & (EPOLLERR | EPOLLHUP)) && ev.data.ptr != nullptr)
-      static_cast<Pollable*>(ev.data.ptr)->handle_error();
+    if ((flags & (EPOLLERR | EPOLLHUP)) && ev.data.ptr != nullptr) static_cast<Pollable*>(ev.data.ptr)->handle_error();
   }
   batch_size_ = 0;
   destroy_retired();

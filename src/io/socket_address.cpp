@@ -27,10 +27,8 @@ sockaddr_in resolve_ipv4(const std::string& host, std::uint16_t port, const std:
   hints.ai_family = AF_INET;
   addrinfo* result = nullptr;
   const int rc = getaddrinfo(h.c_str(), nullptr, &hints, &result);
-  if (rc != 0 || result == nullptr)
-    throw IoError(context + ": cannot resolve host '" + h + "': " + gai_strerror(rc));
-  std::memcpy(&addr.sin_addr, &reinterpret_cast<const sockaddr_in*>(result->ai_addr)->sin_addr,
-              sizeof addr.sin_addr);
+  if (rc != 0 || result == nullptr) throw IoError(context + ": cannot resolve host '" + h + "': " + gai_strerror(rc));
+  std::memcpy(&addr.sin_addr, &reinterpret_cast<const sockaddr_in*>(result->ai_addr)->sin_addr, sizeof addr.sin_addr);
   freeaddrinfo(result);
   return addr;
 }

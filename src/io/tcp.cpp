@@ -18,13 +18,11 @@ constexpr int kListenBacklog = 16;
 constexpr int kMaxAcceptsPerEvent = 16;
 
 std::string context_of(const std::string& name, const char* kind, const std::string& host, std::uint16_t port) {
-  return "endpoint '" + name + "' (" + kind + " " + (host.empty() ? kDefaultHost : host) + ":" +
-         std::to_string(port) + ")";
+  return "endpoint '" + name + "' (" + kind + " " + (host.empty() ? kDefaultHost : host) + ":" + std::to_string(port) +
+         ")";
 }
 
-void set_int_option(int fd, int level, int option, int value) {
-  setsockopt(fd, level, option, &value, sizeof value);
-}
+void set_int_option(int fd, int level, int option, int value) { setsockopt(fd, level, option, &value, sizeof value); }
 
 void apply_buffer_sizes(int fd, const EndpointConfig& config) {
   if (config.socket_send_buffer_bytes > 0) set_int_option(fd, SOL_SOCKET, SO_SNDBUF, config.socket_send_buffer_bytes);
@@ -60,8 +58,8 @@ void TcpConnection::on_closed() {
 
 // ---------------------------------------------------------------- server
 
-TcpServerEndpoint::TcpServerEndpoint(Reactor& reactor, std::string name, const std::string& host,
-                                     std::uint16_t port, const EndpointConfig& config)
+TcpServerEndpoint::TcpServerEndpoint(Reactor& reactor, std::string name, const std::string& host, std::uint16_t port,
+                                     const EndpointConfig& config)
     : Endpoint(reactor, std::move(name), config) {
   const std::string context = context_of(this->name(), "tcp-server", host, port);
   const sockaddr_in addr = resolve_ipv4(host, port, context);
@@ -106,8 +104,7 @@ void TcpServerEndpoint::handle_read() {
   for (int i = 0; i < kMaxAcceptsPerEvent; ++i) {
     sockaddr_in peer{};
     socklen_t peer_len = sizeof peer;
-    const int cfd =
-        accept4(fd_, reinterpret_cast<sockaddr*>(&peer), &peer_len, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    const int cfd = accept4(fd_, reinterpret_cast<sockaddr*>(&peer), &peer_len, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (cfd < 0) {
       if (errno == EINTR || errno == ECONNABORTED) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.rx_errors;
@@ -233,8 +230,8 @@ std::vector<TcpConnection*> TcpServerEndpoint::clients() const {
 
 // ---------------------------------------------------------------- client
 
-TcpClientEndpoint::TcpClientEndpoint(Reactor& reactor, std::string name, const std::string& host,
-                                     std::uint16_t port, const EndpointConfig& config)
+TcpClientEndpoint::TcpClientEndpoint(Reactor& reactor, std::string name, const std::string& host, std::uint16_t port,
+                                     const EndpointConfig& config)
     : StreamEndpoint(reactor, std::move(name), config, true) {
   const std::string context = context_of(this->name(), "tcp", host, port);
   if (port == 0) throw IoError(context + ": server port must not be 0");

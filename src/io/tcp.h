@@ -93,7 +93,7 @@ class TcpServerEndpoint final : public Endpoint {
   int fd_ = -1;
   std::uint16_t local_port_ = 0;
   std::vector<std::unique_ptr<TcpConnection>> clients_;
-  int broadcasting_ = 0;       // > 0 while send() walks clients_
+  int broadcasting_ = 0;  // > 0 while send() walks clients_
   bool closed_pending_ = false;
   std::uint64_t next_client_number_ = 1;
   EndpointStats closed_stats_;  // counters of clients already gone

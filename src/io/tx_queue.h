@@ -55,7 +55,7 @@ class TxQueue {
 
   std::vector<std::uint8_t> bytes_;
   std::vector<std::uint32_t> lengths_;
-  std::size_t head_byte_ = 0;   // start of the front frame in bytes_
+  std::size_t head_byte_ = 0;  // start of the front frame in bytes_
   std::size_t used_bytes_ = 0;  // bytes of all queued frames
   std::size_t head_frame_ = 0;  // index of the front frame in lengths_
   std::size_t frames_ = 0;

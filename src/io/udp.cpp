@@ -19,8 +19,8 @@ namespace {
 constexpr int kMaxDatagramsPerEvent = 32;
 
 std::string context_of(const std::string& name, const char* kind, const std::string& host, std::uint16_t port) {
-  return "endpoint '" + name + "' (" + kind + " " + (host.empty() ? kDefaultHost : host) + ":" +
-         std::to_string(port) + ")";
+  return "endpoint '" + name + "' (" + kind + " " + (host.empty() ? kDefaultHost : host) + ":" + std::to_string(port) +
+         ")";
 }
 
 int open_udp_socket(const EndpointConfig& config, const std::string& context) {
@@ -43,8 +43,8 @@ int open_udp_socket(const EndpointConfig& config, const std::string& context) {
 
 // ---------------------------------------------------------------- server
 
-UdpServerEndpoint::UdpServerEndpoint(Reactor& reactor, std::string name, const std::string& host,
-                                     std::uint16_t port, const EndpointConfig& config)
+UdpServerEndpoint::UdpServerEndpoint(Reactor& reactor, std::string name, const std::string& host, std::uint16_t port,
+                                     const EndpointConfig& config)
     : Endpoint(reactor, std::move(name), config) {
   const std::string context = context_of(this->name(), "udp-server", host, port);
   const sockaddr_in addr = resolve_ipv4(host, port, context);
@@ -201,8 +201,8 @@ void UdpServerEndpoint::flush_tx() {
 
 // ---------------------------------------------------------------- client
 
-UdpClientEndpoint::UdpClientEndpoint(Reactor& reactor, std::string name, const std::string& host,
-                                     std::uint16_t port, const EndpointConfig& config, std::uint16_t local_port)
+UdpClientEndpoint::UdpClientEndpoint(Reactor& reactor, std::string name, const std::string& host, std::uint16_t port,
+                                     const EndpointConfig& config, std::uint16_t local_port)
     : Endpoint(reactor, std::move(name), config) {
   const std::string context = context_of(this->name(), "udp", host, port);
   if (port == 0) throw IoError(context + ": peer port must not be 0");

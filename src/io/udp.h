@@ -61,8 +61,8 @@ class UdpServerEndpoint final : public Endpoint {
 
   int fd_ = -1;
   std::uint16_t local_port_ = 0;
-  std::vector<Peer> peers_;      // reserved to udp_max_peers at construction
-  std::size_t next_peer_ = 0;    // peer index the front frame goes to next
+  std::vector<Peer> peers_;  // reserved to udp_max_peers at construction
+  std::size_t next_peer_ = 0;  // peer index the front frame goes to next
   bool announced_up_ = false;
 };
 

@@ -33,10 +33,9 @@ Quat quat_exp_body(const Vec3& omega_body_rad_s, double dt_s) {
 
 Eigen::Vector4d quat_derivative(const Quat& q, const Vec3& w) {
   // q ⊗ (0, w) / 2 written out, (w, x, y, z) order
-  return 0.5 * Eigen::Vector4d(-q.x() * w.x() - q.y() * w.y() - q.z() * w.z(),
-                               q.w() * w.x() + q.y() * w.z() - q.z() * w.y(),
-                               q.w() * w.y() - q.x() * w.z() + q.z() * w.x(),
-                               q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
+  return 0.5 *
+         Eigen::Vector4d(-q.x() * w.x() - q.y() * w.y() - q.z() * w.z(), q.w() * w.x() + q.y() * w.z() - q.z() * w.y(),
+                         q.w() * w.y() - q.x() * w.z() + q.z() * w.x(), q.w() * w.z() + q.x() * w.y() - q.y() * w.x());
 }
 
 double wrap_pi(double a) {

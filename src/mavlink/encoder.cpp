@@ -90,8 +90,8 @@ Frame encode_frame(std::uint32_t msgid, const std::uint8_t* payload, std::size_t
   return encode_frame(spec_from_table(msgid), payload, payload_len, sysid, compid, seq, version, key, sign_timestamp);
 }
 
-Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len,
-                   std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, int version, const SigningKey* key,
+Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len, std::uint8_t sysid,
+                   std::uint8_t compid, std::uint8_t seq, int version, const SigningKey* key,
                    std::uint64_t sign_timestamp) {
   Frame f = build_unsigned(spec, payload, payload_len, sysid, compid, seq, version, key != nullptr);
   if (key != nullptr) {
@@ -100,8 +100,8 @@ Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std:
   return f;
 }
 
-Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len,
-                   std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, int version, const FrameSigner& signer,
+Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len, std::uint8_t sysid,
+                   std::uint8_t compid, std::uint8_t seq, int version, const FrameSigner& signer,
                    std::uint64_t sign_timestamp) {
   Frame f = build_unsigned(spec, payload, payload_len, sysid, compid, seq, version, true);
   append_signature(f, signer.key(), sign_timestamp);

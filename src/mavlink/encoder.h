@@ -25,9 +25,9 @@ namespace hilsim::mavlink {
 std::size_t truncated_length(const std::uint8_t* payload, std::size_t len);
 
 // Builds a frame of a message in the message table (crc_extra and min_len from there).
-Frame encode_frame(std::uint32_t msgid, const std::uint8_t* payload, std::size_t payload_len,
-                   std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, int version = 2,
-                   const SigningKey* key = nullptr, std::uint64_t sign_timestamp = 0);
+Frame encode_frame(std::uint32_t msgid, const std::uint8_t* payload, std::size_t payload_len, std::uint8_t sysid,
+                   std::uint8_t compid, std::uint8_t seq, int version = 2, const SigningKey* key = nullptr,
+                   std::uint64_t sign_timestamp = 0);
 
 // Same for any message: the caller supplies crc_extra and the v1 length.
 struct RawMessageSpec {
@@ -35,13 +35,13 @@ struct RawMessageSpec {
   std::uint8_t crc_extra = 0;
   std::uint8_t min_len = 0;  // MAVLink 1 payload length
 };
-Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len,
-                   std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, int version = 2,
-                   const SigningKey* key = nullptr, std::uint64_t sign_timestamp = 0);
+Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len, std::uint8_t sysid,
+                   std::uint8_t compid, std::uint8_t seq, int version = 2, const SigningKey* key = nullptr,
+                   std::uint64_t sign_timestamp = 0);
 // same, signing with a FrameSigner's key
-Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len,
-                   std::uint8_t sysid, std::uint8_t compid, std::uint8_t seq, int version,
-                   const FrameSigner& signer, std::uint64_t sign_timestamp);
+Frame encode_frame(const RawMessageSpec& spec, const std::uint8_t* payload, std::size_t payload_len, std::uint8_t sysid,
+                   std::uint8_t compid, std::uint8_t seq, int version, const FrameSigner& signer,
+                   std::uint64_t sign_timestamp);
 
 // Typed convenience: T is a generated message struct (mavlink/messages.h).
 template <class T>

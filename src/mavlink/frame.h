@@ -32,13 +32,13 @@ struct Frame {
   std::uint16_t raw_len = 0;
   std::uint8_t version = 2;  // 1 (STX 0xFE) or 2 (STX 0xFD)
   std::uint8_t incompat_flags = 0;  // always 0 for v1
-  std::uint8_t compat_flags = 0;    // always 0 for v1
+  std::uint8_t compat_flags = 0;  // always 0 for v1
   std::uint8_t seq = 0;
   std::uint8_t sysid = 0;
   std::uint8_t compid = 0;
   std::uint32_t msgid = 0;  // 24 bits in v2, 8 bits in v1
   std::uint8_t payload_len = 0;  // bytes on the wire (v2: after truncation)
-  bool crc_checked = false;      // false when msgid is unknown (no crc_extra): passed through unchecked
+  bool crc_checked = false;  // false when msgid is unknown (no crc_extra): passed through unchecked
 
   bool is_signed() const { return version == 2 && (incompat_flags & kIncompatFlagSigned) != 0; }
   std::size_t header_len() const { return version == 1 ? kHeaderLenV1 : kHeaderLenV2; }

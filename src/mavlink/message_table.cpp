@@ -25,8 +25,8 @@ const MessageInfo* message_info(std::uint32_t msgid) {
   // binary search over the sorted rows
   const auto* begin = std::begin(kTable);
   const auto* end = std::end(kTable);
-  const auto* it = std::lower_bound(begin, end, msgid,
-                                    [](const MessageInfo& m, std::uint32_t id) { return m.msgid < id; });
+  const auto* it =
+      std::lower_bound(begin, end, msgid, [](const MessageInfo& m, std::uint32_t id) { return m.msgid < id; });
   return (it != end && it->msgid == msgid) ? it : nullptr;
 }
 

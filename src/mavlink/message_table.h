@@ -18,7 +18,7 @@
 namespace hilsim::mavlink {
 
 enum class Dialect : std::uint8_t {
-  kCommon,         // common.xml, standard.xml, minimal.xml
+  kCommon,  // common.xml, standard.xml, minimal.xml
   kArdupilotmega,  // ardupilotmega.xml and the files it includes
 };
 
@@ -28,7 +28,7 @@ struct MessageInfo {
   std::uint8_t crc_extra;
   std::uint8_t min_len;  // payload length without extensions (= MAVLink 1 length)
   std::uint8_t max_len;  // payload length with all extensions
-  std::int16_t target_system_offset;     // -1 = no such field
+  std::int16_t target_system_offset;  // -1 = no such field
   std::int16_t target_component_offset;  // -1 = no such field
   Dialect dialect;
 };

@@ -65,8 +65,7 @@ bool Parser::extract() {
     if (avail < total) return false;
 
     // checksum with the message's crc_extra; unknown ids cannot be checked
-    const std::uint32_t msgid =
-        v2 ? static_cast<std::uint32_t>(c[7] | (c[8] << 8) | (c[9] << 16)) : c[5];
+    const std::uint32_t msgid = v2 ? static_cast<std::uint32_t>(c[7] | (c[8] << 8) | (c[9] << 16)) : c[5];
     const MessageInfo* info = message_info(msgid);
     if (info != nullptr) {
       const std::uint16_t wire_crc =

@@ -34,13 +34,13 @@ namespace hilsim::mavlink {
 class SignatureVerifier;
 
 struct ParserCounters {
-  std::uint64_t frames_ok = 0;          // frames delivered (including unknown msgid)
-  std::uint64_t bytes = 0;              // bytes given to the parser
-  std::uint64_t crc_errors = 0;         // candidates with a known msgid and a wrong CRC
+  std::uint64_t frames_ok = 0;  // frames delivered (including unknown msgid)
+  std::uint64_t bytes = 0;  // bytes given to the parser
+  std::uint64_t crc_errors = 0;  // candidates with a known msgid and a wrong CRC
   std::uint64_t incompat_rejected = 0;  // v2 candidates with unknown incompat_flags bits
-  std::uint64_t garbage_bytes = 0;      // bytes not part of any delivered frame
-  std::uint64_t unknown_msgid = 0;      // delivered (or dropped, see Config) without a CRC check
-  std::uint64_t signature_errors = 0;   // dropped by the SignatureVerifier
+  std::uint64_t garbage_bytes = 0;  // bytes not part of any delivered frame
+  std::uint64_t unknown_msgid = 0;  // delivered (or dropped, see Config) without a CRC check
+  std::uint64_t signature_errors = 0;  // dropped by the SignatureVerifier
 };
 
 class Parser {

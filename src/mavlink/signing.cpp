@@ -30,8 +30,7 @@ std::array<std::uint8_t, 32> sha256(std::span<const std::span<const std::uint8_t
 // ---------------------------------------------------------------- helpers
 
 std::array<std::uint8_t, 32> secret_from_passphrase(std::string_view passphrase) {
-  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(passphrase.data()),
-                                           passphrase.size());
+  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(passphrase.data()), passphrase.size());
   return sha256(std::span<const std::span<const std::uint8_t>>(&part, 1));
 }
 
@@ -49,8 +48,8 @@ std::uint64_t signature_timestamp(const Frame& frame) {
 }
 
 std::array<std::uint8_t, 6> compute_signature(const std::array<std::uint8_t, 32>& secret,
-                                              const std::uint8_t* frame_bytes, std::size_t n,
-                                              std::uint8_t link_id, std::uint64_t timestamp) {
+                                              const std::uint8_t* frame_bytes, std::size_t n, std::uint8_t link_id,
+                                              std::uint64_t timestamp) {
   std::array<std::uint8_t, 7> tail{};
   tail[0] = link_id;
   for (int i = 0; i < 6; ++i) tail[1 + i] = static_cast<std::uint8_t>(timestamp >> (8 * i));
@@ -105,12 +104,18 @@ void sign_frame(Frame& frame, const SigningKey& key, std::uint64_t timestamp) {
 
 const char* to_string(SignatureVerdict verdict) {
   switch (verdict) {
-    case SignatureVerdict::kAccepted: return "accepted";
-    case SignatureVerdict::kUnsignedAccepted: return "unsigned accepted";
-    case SignatureVerdict::kBadSignature: return "bad signature";
-    case SignatureVerdict::kReplayed: return "replayed or stale timestamp";
-    case SignatureVerdict::kUnsignedRejected: return "unsigned frame rejected";
-    case SignatureVerdict::kStreamsFull: return "stream table full";
+    case SignatureVerdict::kAccepted:
+      return "accepted";
+    case SignatureVerdict::kUnsignedAccepted:
+      return "unsigned accepted";
+    case SignatureVerdict::kBadSignature:
+      return "bad signature";
+    case SignatureVerdict::kReplayed:
+      return "replayed or stale timestamp";
+    case SignatureVerdict::kUnsignedRejected:
+      return "unsigned frame rejected";
+    case SignatureVerdict::kStreamsFull:
+      return "stream table full";
   }
   return "unknown";
 }
@@ -181,7 +186,8 @@ SignatureVerdict SignatureVerifier::check(const Frame& frame) {
   }
   const std::uint64_t ts = signature_timestamp(frame);
   const std::uint32_t key = ((static_cast<std::uint32_t>(signature_link_id(frame)) << 16) |
-                             (static_cast<std::uint32_t>(frame.sysid) << 8) | frame.compid) + 1;
+                             (static_cast<std::uint32_t>(frame.sysid) << 8) | frame.compid) +
+                            1;
   Stream* stream = find(key);
   if (stream == nullptr) {
     // a new stream may start at most one minute behind the newest known time

@@ -52,8 +52,8 @@ std::array<std::uint8_t, 32> sha256(std::span<const std::span<const std::uint8_t
 // the 6 signature bytes for frame bytes [0, n) (header, payload and CRC of a frame
 // whose incompat_flags already has the signed bit) followed by link_id and timestamp
 std::array<std::uint8_t, 6> compute_signature(const std::array<std::uint8_t, 32>& secret,
-                                              const std::uint8_t* frame_bytes, std::size_t n,
-                                              std::uint8_t link_id, std::uint64_t timestamp);
+                                              const std::uint8_t* frame_bytes, std::size_t n, std::uint8_t link_id,
+                                              std::uint64_t timestamp);
 
 // Appends the signature block to a v2 frame whose signed flag and CRC are
 // already in place (raw_len = header + payload + CRC). Throws
@@ -79,12 +79,12 @@ class FrameSigner {
 void sign_frame(Frame& frame, const SigningKey& key, std::uint64_t timestamp);
 
 struct SignatureCounters {
-  std::uint64_t accepted = 0;           // signed, valid, fresh
+  std::uint64_t accepted = 0;  // signed, valid, fresh
   std::uint64_t unsigned_accepted = 0;  // unsigned while signing is optional
-  std::uint64_t bad_signature = 0;      // no key reproduces the signature
-  std::uint64_t replayed = 0;           // timestamp not newer than the stream's last, or too old for a new stream
+  std::uint64_t bad_signature = 0;  // no key reproduces the signature
+  std::uint64_t replayed = 0;  // timestamp not newer than the stream's last, or too old for a new stream
   std::uint64_t unsigned_rejected = 0;  // unsigned while signing is required
-  std::uint64_t streams_full = 0;       // a new stream found the stream table full
+  std::uint64_t streams_full = 0;  // a new stream found the stream table full
 };
 
 enum class SignatureVerdict : std::uint8_t {

@@ -19,21 +19,21 @@ namespace hilsim::mavlink {
 // one field of a generated message, in XML order (see mavlink/messages.h)
 struct FieldInfo {
   const char* name;
-  const char* type;   // as in the XML, e.g. "float[4]", "char[16]", "uint8_t_mavlink_version"
+  const char* type;  // as in the XML, e.g. "float[4]", "char[16]", "uint8_t_mavlink_version"
   const char* units;  // "" when none
-  std::uint16_t offset;       // in the payload, wire order
+  std::uint16_t offset;  // in the payload, wire order
   std::uint8_t element_size;  // bytes of one element
-  std::uint8_t array_len;     // 0 for a scalar
-  bool extension;             // MAVLink 2 extension field (absent in v1)
+  std::uint8_t array_len;  // 0 for a scalar
+  bool extension;  // MAVLink 2 extension field (absent in v1)
 };
 
 namespace wire {
 
 template <class T>
-using unsigned_of_size_t = std::conditional_t<
-    sizeof(T) == 1, std::uint8_t,
-    std::conditional_t<sizeof(T) == 2, std::uint16_t,
-                       std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
+using unsigned_of_size_t =
+    std::conditional_t<sizeof(T) == 1, std::uint8_t,
+                       std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                          std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
 
 template <class T>
 inline void put_le(std::uint8_t* p, T value) {

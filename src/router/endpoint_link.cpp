@@ -34,8 +34,10 @@ EndpointLink& EndpointHub::make_link(Attached& a, io::Endpoint& ep, const std::s
   link->out_filter = a.options.out_filter;
   router_.add_link(*link);
   EndpointLink& ref = *link;
-  if (&ep == a.endpoint.get()) a.link = std::move(link);
-  else a.client_links.push_back(std::move(link));
+  if (&ep == a.endpoint.get())
+    a.link = std::move(link);
+  else
+    a.client_links.push_back(std::move(link));
   return ref;
 }
 
@@ -84,8 +86,8 @@ void EndpointHub::on_link_event(Attached& a, io::Endpoint& ep, io::LinkEvent eve
     make_link(a, ep, a.endpoint->name() + "<" + (conn ? conn->peer_address() : std::string("client")) + ">");
     return;
   }
-  auto it = std::find_if(a.client_links.begin(), a.client_links.end(),
-                         [&](const auto& l) { return &l->endpoint() == &ep; });
+  auto it =
+      std::find_if(a.client_links.begin(), a.client_links.end(), [&](const auto& l) { return &l->endpoint() == &ep; });
   if (it == a.client_links.end()) return;
   router_.remove_link(**it);
   retire_counters(**it);

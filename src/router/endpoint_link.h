@@ -60,7 +60,7 @@ class EndpointHub {
   struct Attached {
     std::unique_ptr<io::Endpoint> endpoint;
     AttachOptions options;
-    std::unique_ptr<EndpointLink> link;                      // datagram endpoints, TCP clients, serial
+    std::unique_ptr<EndpointLink> link;  // datagram endpoints, TCP clients, serial
     std::vector<std::unique_ptr<EndpointLink>> client_links;  // TCP server: one per client
   };
   EndpointLink& make_link(Attached& a, io::Endpoint& ep, const std::string& name);

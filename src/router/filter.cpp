@@ -56,9 +56,7 @@ bool Filter::pass(std::uint32_t msgid, std::uint8_t src) const {
   return true;
 }
 
-bool Filter::empty() const {
-  return allow_ids_.empty() && block_ids_.empty() && !has_allow_src_ && block_src_.none();
-}
+bool Filter::empty() const { return allow_ids_.empty() && block_ids_.empty() && !has_allow_src_ && block_src_.none(); }
 
 Filter Filter::from_config(const ConfigNode& node) {
   Filter f;
@@ -99,10 +97,14 @@ Filter Filter::parse(const std::string& text) {
       const bool is_src = key == "allow-src" || key == "block-src";
       if (is_src ? (v < 1 || v > 255) : (v < 0 || v > 0xFFFFFF))
         throw std::invalid_argument("filter: " + key + " value " + std::to_string(v) + " out of range");
-      if (key == "allow-msgid") f.allow_msgid(static_cast<std::uint32_t>(v));
-      else if (key == "block-msgid") f.block_msgid(static_cast<std::uint32_t>(v));
-      else if (key == "allow-src") f.allow_source(static_cast<std::uint8_t>(v));
-      else if (key == "block-src") f.block_source(static_cast<std::uint8_t>(v));
+      if (key == "allow-msgid")
+        f.allow_msgid(static_cast<std::uint32_t>(v));
+      else if (key == "block-msgid")
+        f.block_msgid(static_cast<std::uint32_t>(v));
+      else if (key == "allow-src")
+        f.allow_source(static_cast<std::uint8_t>(v));
+      else if (key == "block-src")
+        f.block_source(static_cast<std::uint8_t>(v));
       else
         throw std::invalid_argument("filter: unknown key '" + key +
                                     "' (keys: allow-msgid, block-msgid, allow-src, block-src)");

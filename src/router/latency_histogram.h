@@ -20,9 +20,12 @@ class LatencyHistogram {
     if (latency_ns < 0) latency_ns = 0;
     const std::int64_t us = latency_ns / kNsPerUs;
     std::size_t b;
-    if (us < kFine) b = static_cast<std::size_t>(us);
-    else if (us < kCoarseEndUs) b = static_cast<std::size_t>(kFine + (us - kFine) / kCoarseUs);
-    else b = kBuckets - 1;
+    if (us < kFine)
+      b = static_cast<std::size_t>(us);
+    else if (us < kCoarseEndUs)
+      b = static_cast<std::size_t>(kFine + (us - kFine) / kCoarseUs);
+    else
+      b = kBuckets - 1;
     ++counts_[b];
     ++count_;
     sum_ns_ += latency_ns;
@@ -51,8 +54,8 @@ class LatencyHistogram {
   void clear() { *this = LatencyHistogram{}; }
 
  private:
-  static constexpr std::int64_t kFine = 1000;         // 1 µs buckets below 1 ms
-  static constexpr std::int64_t kCoarseUs = 100;      // then 100 µs buckets
+  static constexpr std::int64_t kFine = 1000;  // 1 µs buckets below 1 ms
+  static constexpr std::int64_t kCoarseUs = 100;  // then 100 µs buckets
   static constexpr std::int64_t kCoarseEndUs = 100000;
   static constexpr std::size_t kBuckets = static_cast<std::size_t>(kFine + (kCoarseEndUs - kFine) / kCoarseUs + 1);
   static double upper_edge_us(std::size_t b) {

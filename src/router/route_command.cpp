@@ -62,8 +62,10 @@ class SignalWatch final : public io::Pollable {
   void handle_read() override {
     signalfd_siginfo info{};
     while (read(fd_, &info, sizeof info) == static_cast<ssize_t>(sizeof info)) {
-      if (info.ssi_signo == SIGUSR1) on_stats_();
-      else reactor_.stop();
+      if (info.ssi_signo == SIGUSR1)
+        on_stats_();
+      else
+        reactor_.stop();
     }
   }
 

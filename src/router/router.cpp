@@ -110,8 +110,10 @@ void Router::forward(const LinkSet& targets, int source, const mavlink::Frame& f
       ++to.stats.tx_filtered;
       continue;
     }
-    if (to.send_frame(frame)) ++to.stats.tx_frames;
-    else ++to.stats.tx_dropped;
+    if (to.send_frame(frame))
+      ++to.stats.tx_frames;
+    else
+      ++to.stats.tx_dropped;
   }
 }
 
@@ -159,12 +161,11 @@ std::string Router::format_stats() const {
   char line[320];
   for (const Link* l : slots_) {
     if (!l) continue;
-    std::snprintf(line, sizeof line, "  %-20s rx %10llu  tx %10llu  dropped %8llu  filtered in/out %llu/%llu\n",
-                  l->name().c_str(), static_cast<unsigned long long>(l->stats.rx_frames),
-                  static_cast<unsigned long long>(l->stats.tx_frames),
-                  static_cast<unsigned long long>(l->stats.tx_dropped),
-                  static_cast<unsigned long long>(l->stats.rx_filtered),
-                  static_cast<unsigned long long>(l->stats.tx_filtered));
+    std::snprintf(
+        line, sizeof line, "  %-20s rx %10llu  tx %10llu  dropped %8llu  filtered in/out %llu/%llu\n",
+        l->name().c_str(), static_cast<unsigned long long>(l->stats.rx_frames),
+        static_cast<unsigned long long>(l->stats.tx_frames), static_cast<unsigned long long>(l->stats.tx_dropped),
+        static_cast<unsigned long long>(l->stats.rx_filtered), static_cast<unsigned long long>(l->stats.tx_filtered));
     out += line;
   }
   std::snprintf(line, sizeof line,

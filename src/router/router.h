@@ -42,11 +42,11 @@ namespace hilsim::router {
 inline constexpr std::size_t kMaxLinks = 512;
 
 struct LinkStats {
-  std::uint64_t rx_frames = 0;      // frames that came in on this link
-  std::uint64_t rx_filtered = 0;    // refused by the link's in-filter
-  std::uint64_t tx_frames = 0;      // frames handed to the link
-  std::uint64_t tx_filtered = 0;    // withheld by the link's out-filter
-  std::uint64_t tx_dropped = 0;     // the link refused them (queue full, no peer)
+  std::uint64_t rx_frames = 0;  // frames that came in on this link
+  std::uint64_t rx_filtered = 0;  // refused by the link's in-filter
+  std::uint64_t tx_frames = 0;  // frames handed to the link
+  std::uint64_t tx_filtered = 0;  // withheld by the link's out-filter
+  std::uint64_t tx_dropped = 0;  // the link refused them (queue full, no peer)
 };
 
 // Something frames come in on and go out to.
@@ -73,13 +73,13 @@ class Link {
 };
 
 struct RouterCounters {
-  std::uint64_t routed = 0;            // frames routed (came in and passed the in-filter)
+  std::uint64_t routed = 0;  // frames routed (came in and passed the in-filter)
   std::uint64_t broadcast = 0;
   std::uint64_t targeted = 0;
-  std::uint64_t unknown_target = 0;    // targeted at a system never heard: dropped
-  std::uint64_t unknown_msgid = 0;     // forwarded as broadcast, unchanged
+  std::uint64_t unknown_target = 0;  // targeted at a system never heard: dropped
+  std::uint64_t unknown_msgid = 0;  // forwarded as broadcast, unchanged
   std::uint64_t reboots_detected = 0;
-  std::uint64_t invalid_source = 0;    // sysid 0 as source: dropped
+  std::uint64_t invalid_source = 0;  // sysid 0 as source: dropped
 };
 
 class Router {
@@ -115,12 +115,12 @@ class Router {
   void forward(const LinkSet& targets, int source, const mavlink::Frame& frame);
 
   std::function<TimeNs()> clock_;
-  std::vector<Link*> slots_;                // by index; nullptr = free
+  std::vector<Link*> slots_;  // by index; nullptr = free
   LinkSet active_;
-  std::vector<LinkSet> by_system_;          // [sysid]
+  std::vector<LinkSet> by_system_;  // [sysid]
   // [sysid][compid], made the first time a system is heard (not per frame)
   std::vector<std::unique_ptr<std::array<LinkSet, 256>>> by_component_;
-  std::vector<std::uint32_t> last_boot_ms_; // [sysid] from SYSTEM_TIME, 0 = none yet
+  std::vector<std::uint32_t> last_boot_ms_;  // [sysid] from SYSTEM_TIME, 0 = none yet
   std::function<void(const Link&, const mavlink::Frame&)> tap_;
   RouterCounters counters_;
   LatencyHistogram latency_;

@@ -19,9 +19,12 @@ std::optional<ServoPacket> parse_servo_packet(const std::uint8_t* data, std::siz
   if (len < 8) return std::nullopt;
   ServoPacket p;
   const std::uint16_t magic = read_u16(data);
-  if (magic == kArduPilotMagic16) p.channels = 16;
-  else if (magic == kArduPilotMagic32) p.channels = 32;
-  else return std::nullopt;
+  if (magic == kArduPilotMagic16)
+    p.channels = 16;
+  else if (magic == kArduPilotMagic32)
+    p.channels = 32;
+  else
+    return std::nullopt;
   if (len != 8 + 2 * static_cast<std::size_t>(p.channels)) return std::nullopt;
   p.frame_rate_hz = read_u16(data + 2);
   p.frame_count = read_u32(data + 4);

@@ -39,10 +39,10 @@ std::optional<ServoPacket> parse_servo_packet(const std::uint8_t* data, std::siz
 
 // What the simulator should do with a packet.
 enum class FrameAction {
-  kStep,       // new frame: step by dt and reply
-  kRepeat,     // same frame_count again: reply with the last state, don't step
-  kRestart,    // frame_count went back: ArduPilot restarted; reset and step
-  kInvalid,    // malformed or frame_rate 0
+  kStep,  // new frame: step by dt and reply
+  kRepeat,  // same frame_count again: reply with the last state, don't step
+  kRestart,  // frame_count went back: ArduPilot restarted; reset and step
+  kInvalid,  // malformed or frame_rate 0
 };
 
 struct FrameDecision {

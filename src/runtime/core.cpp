@@ -75,11 +75,14 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     for (auto& s : sessions_) groups.push_back({s.get()});
   } else {
     const int n = std::max(1, scenario_.shards);
-    std::vector<std::vector<VehicleSession*>> periodic(static_cast<std::size_t>(n)), events(static_cast<std::size_t>(n));
+    std::vector<std::vector<VehicleSession*>> periodic(static_cast<std::size_t>(n)),
+        events(static_cast<std::size_t>(n));
     std::size_t ip = 0, ie = 0;
     for (auto& s : sessions_) {
-      if (s->sync() == SyncMode::kSimulatorDriven) periodic[ip++ % periodic.size()].push_back(s.get());
-      else events[ie++ % events.size()].push_back(s.get());
+      if (s->sync() == SyncMode::kSimulatorDriven)
+        periodic[ip++ % periodic.size()].push_back(s.get());
+      else
+        events[ie++ % events.size()].push_back(s.get());
     }
     for (auto* set : {&periodic, &events})
       for (auto& g : *set)
@@ -87,7 +90,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   }
   for (std::size_t i = 0; i < groups.size(); ++i) {
     ShardOptions o;
-    o.name = scenario_.executor == ExecutorKind::kThreads ? "sim-" + groups[i][0]->name() : "shard-" + std::to_string(i);
+    o.name =
+        scenario_.executor == ExecutorKind::kThreads ? "sim-" + groups[i][0]->name() : "shard-" + std::to_string(i);
     o.realtime = realtime;
     o.busy_poll = options_.busy_poll;
     shards_.push_back(std::make_unique<Shard>(o, groups[i]));
@@ -124,8 +128,7 @@ namespace {
 
 void sleep_until(TimeNs t_ns) {
   timespec ts{static_cast<time_t>(t_ns / kNsPerS), static_cast<long>(t_ns % kNsPerS)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
 }  // namespace
@@ -154,8 +157,7 @@ void FrameworkCore::start() {
         sleep_until(next);
         next += period;
         for (std::size_t i = 0; i < sessions_.size(); ++i)
-          if (sessions_[i]->pose_out().read(pose))
-            sessions_[i]->reaction_in().write(options_.world->exchange(i, pose));
+          if (sessions_[i]->pose_out().read(pose)) sessions_[i]->reaction_in().write(options_.world->exchange(i, pose));
         se_cycles_.fetch_add(1, std::memory_order_relaxed);
       }
     });

@@ -28,13 +28,13 @@
 namespace hilsim::runtime {
 
 struct RunOptions {
-  std::string timing_dir;       // --timing-log DIR: write core_<vehicle>.csv there
+  std::string timing_dir;  // --timing-log DIR: write core_<vehicle>.csv there
   std::optional<double> speed;  // --speed: overrides the scenario's
   std::optional<double> duration_s;
-  std::string tlog;             // --tlog FILE
-  bool quiet = false;           // no per-vehicle log lines
+  std::string tlog;  // --tlog FILE
+  bool quiet = false;  // no per-vehicle log lines
   std::optional<bool> realtime;
-  bool busy_poll = false;       // event shards spin instead of blocking
+  bool busy_poll = false;  // event shards spin instead of blocking
   // the synthetic world; null: none (no SE thread runs)
   std::shared_ptr<SyntheticEnvironment> world;
 };

@@ -112,7 +112,7 @@ mavlink::Frame HilPublisher::distance_sensor(const sim::RangeSample& r, std::uin
   m.max_distance = clamp_round<std::uint16_t>(r.max_distance_m * 100);
   // out of range: report just beyond max, as real lidars do
   m.current_distance = clamp_round<std::uint16_t>((r.valid ? r.distance_m : r.max_distance_m + 0.01) * 100);
-  m.type = 0;          // MAV_DISTANCE_SENSOR_LASER
+  m.type = 0;  // MAV_DISTANCE_SENSOR_LASER
   m.orientation = 25;  // MAV_SENSOR_ROTATION_PITCH_270: facing down
   m.covariance = 0;
   m.signal_quality = r.valid ? 100 : 0;

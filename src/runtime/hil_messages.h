@@ -26,7 +26,7 @@ namespace hilsim::runtime {
 struct ActuatorCommand {
   std::uint64_t time_usec = 0;
   sim::ActuatorInput input;  // controls as sent; armed from mode bit 128
-  bool lockstep = false;     // flags bit 0 (set by PX4 SITL builds)
+  bool lockstep = false;  // flags bit 0 (set by PX4 SITL builds)
   std::uint8_t mode = 0;
 };
 

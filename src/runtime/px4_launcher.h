@@ -26,17 +26,17 @@
 namespace hilsim::runtime {
 
 struct Px4LaunchOptions {
-  std::string build_dir;                 // PX4-Autopilot/build/px4_sitl_default
-  std::string out_dir = "out/px4";       // one working directory per vehicle below it
-  std::string autostart = "10016";       // PX4_SYS_AUTOSTART
-  std::string sim_model = "none_iris";   // PX4_SIM_MODEL
+  std::string build_dir;  // PX4-Autopilot/build/px4_sitl_default
+  std::string out_dir = "out/px4";  // one working directory per vehicle below it
+  std::string autostart = "10016";  // PX4_SYS_AUTOSTART
+  std::string sim_model = "none_iris";  // PX4_SIM_MODEL
 };
 
 struct Px4Instance {
   std::string vehicle;
   int instance = 0;
   std::string work_dir, log_path, env_file;  // env_file empty: none for this model
-  pid_t pid = -1;   // the px4 process while it runs
+  pid_t pid = -1;  // the px4 process while it runs
   pid_t pgid = -1;  // its process group (the start script's shell and helpers too)
 };
 
@@ -49,7 +49,7 @@ class Px4Launcher {
   Px4Launcher(const Px4Launcher&) = delete;
   Px4Launcher& operator=(const Px4Launcher&) = delete;
 
-  void start();   // throws std::runtime_error when a process cannot be started
+  void start();  // throws std::runtime_error when a process cannot be started
   void stop();
   const std::vector<Px4Instance>& instances() const { return instances_; }
   // instances whose process has exited (checked without waiting)

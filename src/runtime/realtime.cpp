@@ -29,10 +29,14 @@ void warn_once(const char* what, int err) {
 
 int priority_of(ThreadRole role) {
   switch (role) {
-    case ThreadRole::kSim: return 80;
-    case ThreadRole::kInflow: return 70;
-    case ThreadRole::kSyntheticEnvironment: return 60;
-    case ThreadRole::kGroundStation: return 50;
+    case ThreadRole::kSim:
+      return 80;
+    case ThreadRole::kInflow:
+      return 70;
+    case ThreadRole::kSyntheticEnvironment:
+      return 60;
+    case ThreadRole::kGroundStation:
+      return 50;
   }
   return 1;
 }
@@ -42,15 +46,19 @@ RealtimeResult configure_current_thread(ThreadRole role, const std::string& name
   pthread_setname_np(pthread_self(), name.substr(0, 15).c_str());
   if (!realtime) return r;
   std::call_once(g_lock_once, [] {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) g_locked = true;
-    else warn_once("mlockall", errno);
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+      g_locked = true;
+    else
+      warn_once("mlockall", errno);
   });
   r.locked = g_locked;
   sched_param sp{};
   sp.sched_priority = priority_of(role);
   const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  if (err == 0) r.fifo = true;
-  else warn_once("SCHED_FIFO", err);
+  if (err == 0)
+    r.fifo = true;
+  else
+    warn_once("SCHED_FIFO", err);
   if (cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);

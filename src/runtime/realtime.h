@@ -16,9 +16,9 @@ namespace hilsim::runtime {
 enum class ThreadRole { kSim, kInflow, kSyntheticEnvironment, kGroundStation };
 
 struct RealtimeResult {
-  bool fifo = false;       // SCHED_FIFO in effect
-  bool pinned = false;     // affinity set
-  bool locked = false;     // memory locked (process-wide)
+  bool fifo = false;  // SCHED_FIFO in effect
+  bool pinned = false;  // affinity set
+  bool locked = false;  // memory locked (process-wide)
 };
 
 int priority_of(ThreadRole role);

@@ -39,19 +39,32 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + ": missing value");
       return args[++i];
     };
-    if (a == "--timing-log") c.options.timing_dir = value();
-    else if (a == "--speed") c.options.speed = number(a, value(), 0, 1e6);
-    else if (a == "--duration") c.options.duration_s = number(a, value(), 0, 1e7);
-    else if (a == "--tlog") c.options.tlog = value();
-    else if (a == "--no-realtime") c.options.realtime = false;
-    else if (a == "--busy-poll") c.options.busy_poll = true;
-    else if (a == "--quiet") c.options.quiet = true;
-    else if (a == "--stats") c.stats_interval_s = number(a, value(), 0.1, 86400);
-    else if (a == "--px4") c.px4_build = value();
-    else if (a == "--px4-out") c.px4_out = value();
-    else if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'");
-    else if (c.scenario.empty()) c.scenario = a;
-    else throw std::invalid_argument("more than one scenario file given ('" + c.scenario + "', '" + a + "')");
+    if (a == "--timing-log")
+      c.options.timing_dir = value();
+    else if (a == "--speed")
+      c.options.speed = number(a, value(), 0, 1e6);
+    else if (a == "--duration")
+      c.options.duration_s = number(a, value(), 0, 1e7);
+    else if (a == "--tlog")
+      c.options.tlog = value();
+    else if (a == "--no-realtime")
+      c.options.realtime = false;
+    else if (a == "--busy-poll")
+      c.options.busy_poll = true;
+    else if (a == "--quiet")
+      c.options.quiet = true;
+    else if (a == "--stats")
+      c.stats_interval_s = number(a, value(), 0.1, 86400);
+    else if (a == "--px4")
+      c.px4_build = value();
+    else if (a == "--px4-out")
+      c.px4_out = value();
+    else if (a.rfind("--", 0) == 0)
+      throw std::invalid_argument("unknown option '" + a + "'");
+    else if (c.scenario.empty())
+      c.scenario = a;
+    else
+      throw std::invalid_argument("more than one scenario file given ('" + c.scenario + "', '" + a + "')");
   }
   if (c.scenario.empty()) throw std::invalid_argument("no scenario file given");
   return c;
@@ -63,8 +76,10 @@ int run_main(int argc, char** argv) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
         "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
-        "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: PX4-Autopilot/build/px4_sitl_default),\n"
-        "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's share/hilsim/scenarios/px4/MODEL.env;\n"
+        "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: "
+        "PX4-Autopilot/build/px4_sitl_default),\n"
+        "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's "
+        "share/hilsim/scenarios/px4/MODEL.env;\n"
         "              logs in DIR/<vehicle>/px4.log under --px4-out (default out/px4); stopped with the run");
     return 0;
   }
@@ -84,8 +99,8 @@ int run_main(int argc, char** argv) {
   try {
     const Scenario sc = load_scenario(cmd.scenario);
     FrameworkCore core(sc, cmd.options);
-    std::fprintf(stderr, "hilsim: running '%s' (%zu vehicle(s), %s, %.0f Hz)%s\n", sc.name.c_str(),
-                 sc.vehicles.size(), to_string(sc.sync), sc.sim_rate_hz,
+    std::fprintf(stderr, "hilsim: running '%s' (%zu vehicle(s), %s, %.0f Hz)%s\n", sc.name.c_str(), sc.vehicles.size(),
+                 to_string(sc.sync), sc.sim_rate_hz,
                  cmd.options.duration_s.value_or(sc.duration_s) > 0 ? "" : " until stopped (Ctrl-C)");
     std::unique_ptr<Px4Launcher> px4;
     if (!cmd.px4_build.empty()) {

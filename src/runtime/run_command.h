@@ -26,7 +26,7 @@ struct RunCommand {
   std::string scenario;
   RunOptions options;
   double stats_interval_s = 0;
-  std::string px4_build;            // --px4: launch PX4 SITL instances
+  std::string px4_build;  // --px4: launch PX4 SITL instances
   std::string px4_out = "out/px4";  // --px4-out
 };
 

@@ -23,11 +23,16 @@ AutopilotLink parse_link(const ConfigNode& node) {
                     "route_mavlink"});
   const std::string kind =
       node.get_choice("kind", "px4-sitl", {"none", "px4-sitl", "px4-sitl-udp", "px4-hitl", "ardupilot-json"});
-  if (kind == "none") link.kind = LinkKind::kNone;
-  else if (kind == "px4-sitl") link.kind = LinkKind::kPx4SitlTcp;
-  else if (kind == "px4-sitl-udp") link.kind = LinkKind::kPx4SitlUdp;
-  else if (kind == "px4-hitl") link.kind = LinkKind::kPx4HitlSerial;
-  else link.kind = LinkKind::kArduPilotJson;
+  if (kind == "none")
+    link.kind = LinkKind::kNone;
+  else if (kind == "px4-sitl")
+    link.kind = LinkKind::kPx4SitlTcp;
+  else if (kind == "px4-sitl-udp")
+    link.kind = LinkKind::kPx4SitlUdp;
+  else if (kind == "px4-hitl")
+    link.kind = LinkKind::kPx4HitlSerial;
+  else
+    link.kind = LinkKind::kArduPilotJson;
   link.host = node.get_string("host", link.host);
   link.port = static_cast<int>(node.get_int("port", 0, 0, 65535));
   link.device = node.get_string("device", "");
@@ -43,7 +48,8 @@ AutopilotLink parse_link(const ConfigNode& node) {
   if (link.kind == LinkKind::kPx4HitlSerial && link.device.empty())
     node.fail("a px4-hitl link needs 'device' (e.g. /dev/ttyACM0)");
   if (link.kind == LinkKind::kPx4HitlSerial && link.send_ground_truth)
-    node["ground_truth"].fail("ground truth (HIL_STATE_QUATERNION) must stay off in HITL: it overwrites the board's estimates");
+    node["ground_truth"].fail(
+        "ground truth (HIL_STATE_QUATERNION) must stay off in HITL: it overwrites the board's estimates");
   return link;
 }
 
@@ -71,8 +77,8 @@ Pose formation_pose(const ConfigNode& formation, const Pose& base, int i, int co
   if (shape == "line") {
     p.east_m += spacing * i;
   } else if (shape == "grid") {
-    const int cols = static_cast<int>(
-        formation.get_int("columns", static_cast<long long>(std::ceil(std::sqrt(count))), 1, 1000));
+    const int cols =
+        static_cast<int>(formation.get_int("columns", static_cast<long long>(std::ceil(std::sqrt(count))), 1, 1000));
     p.north_m += spacing * (i / cols);
     p.east_m += spacing * (i % cols);
   } else {
@@ -92,8 +98,8 @@ std::vector<std::string> parse_endpoint_list(const ConfigNode& node) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string spec = node[i].as<std::string>();
     if (spec.find(':') == std::string::npos)
-      node[i].fail("expected an endpoint 'KIND:ADDRESS:PORT' (udp, udp-server, tcp, tcp-server, serial), got '" +
-                   spec + "'");
+      node[i].fail("expected an endpoint 'KIND:ADDRESS:PORT' (udp, udp-server, tcp, tcp-server, serial), got '" + spec +
+                   "'");
     out.push_back(spec);
   }
   return out;
@@ -103,20 +109,28 @@ std::vector<std::string> parse_endpoint_list(const ConfigNode& node) {
 
 const char* to_string(SyncMode m) {
   switch (m) {
-    case SyncMode::kLockstep: return "lockstep";
-    case SyncMode::kBoardDriven: return "board-driven";
-    case SyncMode::kSimulatorDriven: return "simulator-driven";
+    case SyncMode::kLockstep:
+      return "lockstep";
+    case SyncMode::kBoardDriven:
+      return "board-driven";
+    case SyncMode::kSimulatorDriven:
+      return "simulator-driven";
   }
   return "?";
 }
 
 const char* to_string(LinkKind k) {
   switch (k) {
-    case LinkKind::kNone: return "none";
-    case LinkKind::kPx4SitlTcp: return "px4-sitl";
-    case LinkKind::kPx4SitlUdp: return "px4-sitl-udp";
-    case LinkKind::kPx4HitlSerial: return "px4-hitl";
-    case LinkKind::kArduPilotJson: return "ardupilot-json";
+    case LinkKind::kNone:
+      return "none";
+    case LinkKind::kPx4SitlTcp:
+      return "px4-sitl";
+    case LinkKind::kPx4SitlUdp:
+      return "px4-sitl-udp";
+    case LinkKind::kPx4HitlSerial:
+      return "px4-hitl";
+    case LinkKind::kArduPilotJson:
+      return "ardupilot-json";
   }
   return "?";
 }
@@ -124,10 +138,13 @@ const char* to_string(LinkKind k) {
 int default_link_port(LinkKind kind, int instance) {
   switch (kind) {
     case LinkKind::kPx4SitlTcp:
-    case LinkKind::kPx4SitlUdp: return 4560 + instance;
+    case LinkKind::kPx4SitlUdp:
+      return 4560 + instance;
     // ArduPilot SITL instance N sends servo packets to 9002 + 10 N
-    case LinkKind::kArduPilotJson: return 9002 + 10 * instance;
-    default: return 0;
+    case LinkKind::kArduPilotJson:
+      return 9002 + 10 * instance;
+    default:
+      return 0;
   }
 }
 
@@ -140,8 +157,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   sc.file = source_name;
   const ConfigNode s = root["scenario"];
   if (s.defined()) {
-    s.expect_keys({"name", "origin", "sim_rate_hz", "sync", "duration_s", "speed", "seed", "executor", "shards",
-                   "realtime"});
+    s.expect_keys(
+        {"name", "origin", "sim_rate_hz", "sync", "duration_s", "speed", "seed", "executor", "shards", "realtime"});
     sc.name = s.get_string("name", sc.name);
     if (s.has("origin")) {
       const ConfigNode o = s["origin"];
@@ -156,13 +173,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     sc.speed = s.get_double("speed", 0, 0, 1000);
     sc.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, 0, (1ll << 62)));
     sc.executor = s.get_choice("executor", "threads", {"threads", "sharded"}) == "sharded" ? ExecutorKind::kSharded
-                                                                                          : ExecutorKind::kThreads;
+                                                                                           : ExecutorKind::kThreads;
     sc.shards = static_cast<int>(s.get_int("shards", 2, 1, 64));
     sc.realtime = s.get_bool("realtime", true);
   }
   sc.environment = root["environment"];
-  if (sc.environment.has("origin"))
-    sc.environment["origin"].fail("the origin belongs in scenario.origin");
+  if (sc.environment.has("origin")) sc.environment["origin"].fail("the origin belongs in scenario.origin");
   sc.world = root.get_string("world", "");
   sc.ground_stations = parse_endpoint_list(root["ground_stations"]);
   if (!root.has("ground_stations")) sc.ground_stations.push_back("udp:127.0.0.1:14550");
@@ -175,8 +191,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   std::set<int> sysids, ports;
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const ConfigNode v = vehicles[i];
-    v.expect_keys({"name", "model", "pose", "sync", "link", "sensors", "count", "formation", "instance", "sysid",
-                   "companion"});
+    v.expect_keys(
+        {"name", "model", "pose", "sync", "link", "sensors", "count", "formation", "instance", "sysid", "companion"});
     const int count = static_cast<int>(v.get_int("count", 1, 1, 1000));
     const std::string base_name = v.get_string("name", "vehicle" + std::to_string(next_instance));
     const Pose base_pose = parse_pose(v["pose"]);
@@ -190,8 +206,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       vc.pose = count == 1 ? base_pose : formation_pose(v["formation"], base_pose, k, count);
       if (v.has("sync")) vc.sync = parse_sync(v, "sync", sc.sync);
       vc.link = parse_link(v["link"]);
-      if (vc.link.port == 0) vc.link.port = default_link_port(vc.link.kind, vc.instance);
-      else if (count > 1) vc.link.port += k;  // explicit base port: one per member
+      if (vc.link.port == 0)
+        vc.link.port = default_link_port(vc.link.kind, vc.instance);
+      else if (count > 1)
+        vc.link.port += k;  // explicit base port: one per member
       vc.sensors = v["sensors"];
       vc.companion = v.get_string("companion", "udp:127.0.0.1:" + std::to_string(14540 + vc.instance));
       if (vc.sysid > 255) v.fail("fleet numbering runs past system id 255");

@@ -40,12 +40,12 @@ struct Pose {
 struct AutopilotLink {
   LinkKind kind = LinkKind::kPx4SitlTcp;
   std::string host = "127.0.0.1";
-  int port = 0;               // 0 = the default for the kind and instance
-  std::string device;         // serial
+  int port = 0;  // 0 = the default for the kind and instance
+  std::string device;  // serial
   int baud = 921600;
   double hitl_rate_hz = 250;  // sensor rate for simulator-driven HITL
   bool send_ground_truth = true;  // HIL_STATE_QUATERNION when asked (never in HITL)
-  double timeout_s = 1.0;     // lockstep wait before a stall is declared
+  double timeout_s = 1.0;  // lockstep wait before a stall is declared
   double warmup_period_s = 0.02;  // lockstep: sensor period before the first actuator message
   // MAVLink other than the HIL messages on this link goes through the Data
   // Router (to ground stations and the companion). Off by default for PX4
@@ -59,14 +59,14 @@ struct AutopilotLink {
 
 struct VehicleConfig {
   std::string name;
-  int instance = 0;           // PX4 -i N
-  int sysid = 1;              // N + 1 unless given
-  std::string model = "x500"; // preset name or path
+  int instance = 0;  // PX4 -i N
+  int sysid = 1;  // N + 1 unless given
+  std::string model = "x500";  // preset name or path
   Pose pose;
   std::optional<SyncMode> sync;  // overrides the scenario's
   AutopilotLink link;
-  ConfigNode sensors;         // overrides, read by the sensor config loader
-  std::string companion;      // endpoint spec; default udp:127.0.0.1:14540+N
+  ConfigNode sensors;  // overrides, read by the sensor config loader
+  std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
 };
 
 struct Scenario {
@@ -75,17 +75,17 @@ struct Scenario {
   Origin origin;
   double sim_rate_hz = 250;
   SyncMode sync = SyncMode::kLockstep;
-  double duration_s = 0;      // 0 = run until stopped
-  double speed = 0;           // lockstep real-time factor cap: 1 = real time, 0 = unlimited
+  double duration_s = 0;  // 0 = run until stopped
+  double speed = 0;  // lockstep real-time factor cap: 1 = real time, 0 = unlimited
   std::uint64_t seed = 1;
   ExecutorKind executor = ExecutorKind::kThreads;
   int shards = 2;
-  bool realtime = true;       // try SCHED_FIFO / affinity / mlockall
-  ConfigNode environment;     // gravity, magnetic field, wind (sim::read_environment_config)
+  bool realtime = true;  // try SCHED_FIFO / affinity / mlockall
+  ConfigNode environment;  // gravity, magnetic field, wind (sim::read_environment_config)
   std::vector<VehicleConfig> vehicles;
   std::vector<std::string> ground_stations;  // endpoint specs, default udp:127.0.0.1:14550
-  std::vector<std::string> endpoints;        // extra router endpoints
-  std::string world;          // hilsim-world control address, empty = no world
+  std::vector<std::string> endpoints;  // extra router endpoints
+  std::string world;  // hilsim-world control address, empty = no world
 };
 
 // default simulator port for a link kind and PX4/ArduPilot instance

@@ -15,8 +15,7 @@ void sleep_until_ns(TimeNs t_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / kNsPerS);
   ts.tv_nsec = static_cast<long>(t_ns % kNsPerS);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
 }  // namespace
@@ -37,7 +36,9 @@ Shard::~Shard() {
   join();
 }
 
-void Shard::start() { thread_ = std::thread([this] { run(); }); }
+void Shard::start() {
+  thread_ = std::thread([this] { run(); });
+}
 
 void Shard::request_stop() {
   stop_.store(true, std::memory_order_release);

@@ -35,10 +35,9 @@ struct ShardOptions {
   std::string name = "shard";
   bool realtime = true;
   int cpu = -1;
-  bool busy_poll = false;               // event shards: spin instead of blocking in epoll
-  TimeNs spin_ns = 100 * kNsPerUs;      // periodic shards: spin this long before each deadline
+  bool busy_poll = false;  // event shards: spin instead of blocking in epoll
+  TimeNs spin_ns = 100 * kNsPerUs;  // periodic shards: spin this long before each deadline
 };
-
 
 class Shard {
  public:

@@ -20,10 +20,10 @@ namespace hilsim::runtime {
 struct TimingRecord {
   std::uint64_t k = 0;
   std::uint64_t sim_time_us = 0;
-  TimeNs t_act_rx_ns = 0;   // actuator that answered sensor message k (0: none)
+  TimeNs t_act_rx_ns = 0;  // actuator that answered sensor message k (0: none)
   TimeNs t_step_start_ns = 0;
   TimeNs t_step_end_ns = 0;
-  TimeNs t_sns_tx_ns = 0;   // sensor message k handed to the OS
+  TimeNs t_sns_tx_ns = 0;  // sensor message k handed to the OS
 };
 
 class TimingLog {

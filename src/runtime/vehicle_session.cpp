@@ -24,10 +24,14 @@ constexpr int kMaxSubsteps = 100000;
 
 const char* to_string(LinkState s) {
   switch (s) {
-    case LinkState::kWaiting: return "waiting";
-    case LinkState::kFreeRunning: return "free-running";
-    case LinkState::kLocked: return "locked";
-    case LinkState::kStalled: return "stalled";
+    case LinkState::kWaiting:
+      return "waiting";
+    case LinkState::kFreeRunning:
+      return "free-running";
+    case LinkState::kLocked:
+      return "locked";
+    case LinkState::kStalled:
+      return "stalled";
   }
   return "?";
 }
@@ -87,8 +91,10 @@ void VehicleSession::bind(io::Reactor& reactor) {
       auto server = std::make_unique<io::TcpServerEndpoint>(reactor, config_.name + "-px4", l.host, port, ec);
       bound_port_ = server->local_port();
       server->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
-        if (ev == io::LinkEvent::kUp) on_link_up();
-        else on_link_down();
+        if (ev == io::LinkEvent::kUp)
+          on_link_up();
+        else
+          on_link_down();
       });
       link_ = std::move(server);
       break;
@@ -101,8 +107,10 @@ void VehicleSession::bind(io::Reactor& reactor) {
                                                    static_cast<std::uint32_t>(l.baud));
       // an unplugged board must not leave its last command on the motors; it is reopened with back-off
       link_->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
-        if (ev == io::LinkEvent::kUp) on_link_up();
-        else on_link_down();
+        if (ev == io::LinkEvent::kUp)
+          on_link_up();
+        else
+          on_link_down();
       });
       break;
     case LinkKind::kArduPilotJson: {
@@ -114,13 +122,13 @@ void VehicleSession::bind(io::Reactor& reactor) {
       });
       break;
     }
-    case LinkKind::kNone: break;
+    case LinkKind::kNone:
+      break;
   }
   if (link_ && l.kind != LinkKind::kArduPilotJson) link_->set_receiver(receiver);
   watchdog_timer_ = reactor.add_timer(kWatchdogPeriodNs, [this] { watchdog(reactor_->now_ns()); });
   // links without a connection handshake are up at once
-  if (l.kind == LinkKind::kPx4SitlUdp || l.kind == LinkKind::kPx4HitlSerial || l.kind == LinkKind::kNone)
-    on_link_up();
+  if (l.kind == LinkKind::kPx4SitlUdp || l.kind == LinkKind::kPx4HitlSerial || l.kind == LinkKind::kNone) on_link_up();
 }
 
 void VehicleSession::note_refused_clients() {
@@ -236,8 +244,8 @@ void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
         stop_free_running();
         const bool first = stats_.recoveries == 0 && stats_.stalls == 0;
         if (!first) ++stats_.recoveries;
-        set_state(LinkState::kLocked, first ? "first actuator message: lockstep engaged"
-                                            : "autopilot answered again: lockstep resumed");
+        set_state(LinkState::kLocked,
+                  first ? "first actuator message: lockstep engaged" : "autopilot answered again: lockstep resumed");
         wall_start_ns_ = rx_ns;
         sim_start_us_ = last_sensor_time_us_;
       }

@@ -56,25 +56,25 @@ const char* to_string(LinkState);
 
 struct SessionOptions {
   SyncMode sync = SyncMode::kLockstep;
-  double speed = 0;           // lockstep real-time factor cap (0: unlimited)
-  double duration_s = 0;      // sim seconds; 0: until stopped
+  double speed = 0;  // lockstep real-time factor cap (0: unlimited)
+  double duration_s = 0;  // sim seconds; 0: until stopped
   std::size_t timing_rows = 0;  // timing-log capacity (0: off)
   std::uint64_t start_unix_us = 0;  // SYSTEM_TIME base
-  bool quiet = false;         // no log lines (tests)
+  bool quiet = false;  // no log lines (tests)
 };
 
 struct SessionStats {
-  std::uint64_t exchanges = 0;          // sensor messages sent
-  std::uint64_t actuators = 0;          // HIL_ACTUATOR_CONTROLS (or servo packets) received
-  std::uint64_t stale_actuators = 0;    // answers to an older sensor message (applied, no step)
+  std::uint64_t exchanges = 0;  // sensor messages sent
+  std::uint64_t actuators = 0;  // HIL_ACTUATOR_CONTROLS (or servo packets) received
+  std::uint64_t stale_actuators = 0;  // answers to an older sensor message (applied, no step)
   std::uint64_t stalls = 0, recoveries = 0, connects = 0, disconnects = 0;
-  std::uint64_t to_router = 0;          // frames handed to the Data Router
-  std::uint64_t from_router = 0;        // frames the router sent to the autopilot
-  std::uint64_t not_routed = 0;         // other MAVLink on a link that is not routed (route_mavlink off)
-  std::uint64_t refused_clients = 0;    // second autopilots turned away from the vehicle's TCP port
-  std::uint64_t send_failures = 0;      // the link refused a sensor frame
-  std::uint64_t invalid_packets = 0;    // servo packets that did not parse
-  std::uint64_t period_overruns = 0;    // simulator-driven ticks that came late by > 1 period
+  std::uint64_t to_router = 0;  // frames handed to the Data Router
+  std::uint64_t from_router = 0;  // frames the router sent to the autopilot
+  std::uint64_t not_routed = 0;  // other MAVLink on a link that is not routed (route_mavlink off)
+  std::uint64_t refused_clients = 0;  // second autopilots turned away from the vehicle's TCP port
+  std::uint64_t send_failures = 0;  // the link refused a sensor frame
+  std::uint64_t invalid_packets = 0;  // servo packets that did not parse
+  std::uint64_t period_overruns = 0;  // simulator-driven ticks that came late by > 1 period
 };
 
 class VehicleSession {
@@ -142,11 +142,11 @@ class VehicleSession {
   io::TimerId paced_timer_ = io::kNoTimer;
 
   LinkState state_ = LinkState::kWaiting;
-  sim::ActuatorInput held_;             // zero-order hold of the last command
+  sim::ActuatorInput held_;  // zero-order hold of the last command
   std::uint64_t last_sensor_time_us_ = 0;
-  TimeNs last_answer_ns_ = 0;           // last exchange triggered by the autopilot
+  TimeNs last_answer_ns_ = 0;  // last exchange triggered by the autopilot
   TimeNs exchange_period_ns_ = 0;
-  TimeNs wall_start_ns_ = 0;            // lockstep speed cap reference
+  TimeNs wall_start_ns_ = 0;  // lockstep speed cap reference
   std::uint64_t sim_start_us_ = 0;
   std::uint64_t ground_truth_interval_us_ = 0;  // 0: not requested
   std::uint64_t next_ground_truth_us_ = 0;

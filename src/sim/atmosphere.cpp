@@ -80,11 +80,11 @@ double isa_pressure_altitude_m(double pressure_pa) {
   double alt_m;
   if (layer.lapse_k_m != 0.0) {
     const double exponent = -layer.lapse_k_m * kIsaGasConstantJ_kgK / kStandardGravity;
-    alt_m = layer.base_alt_m +
-            layer.base_temperature_k / layer.lapse_k_m * (std::pow(pressure_pa / layer.base_pressure_pa, exponent) - 1.0);
+    alt_m = layer.base_alt_m + layer.base_temperature_k / layer.lapse_k_m *
+                                   (std::pow(pressure_pa / layer.base_pressure_pa, exponent) - 1.0);
   } else {
-    alt_m = layer.base_alt_m -
-            kIsaGasConstantJ_kgK * layer.base_temperature_k / kStandardGravity * std::log(pressure_pa / layer.base_pressure_pa);
+    alt_m = layer.base_alt_m - kIsaGasConstantJ_kgK * layer.base_temperature_k / kStandardGravity *
+                                   std::log(pressure_pa / layer.base_pressure_pa);
   }
   return std::clamp(alt_m, kMinAltM, kMaxAltM);
 }

@@ -21,7 +21,7 @@ struct AtmosphereSample {
 inline constexpr double kIsaSeaLevelPressurePa = 101325.0;
 inline constexpr double kIsaSeaLevelTemperatureK = 288.15;
 inline constexpr double kIsaGasConstantJ_kgK = 287.05287;  // specific gas constant of dry air
-inline constexpr double kIsaEarthRadiusM = 6356766.0;      // radius used for geopotential altitude
+inline constexpr double kIsaEarthRadiusM = 6356766.0;  // radius used for geopotential altitude
 inline constexpr double kKelvinToCelsiusOffset = 273.15;
 
 double isa_geopotential_from_geometric_m(double geometric_alt_m);

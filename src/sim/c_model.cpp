@@ -57,9 +57,9 @@ CModel::CModel(const std::string& library_path, const std::vector<std::pair<std:
     }
     if (info->inputs_size != sizeof(HilsimModelInputs) || info->outputs_size != sizeof(HilsimModelOutputs)) {
       std::ostringstream msg;
-      msg << "C model '" << path_ << "': struct sizes differ from the host's (inputs " << info->inputs_size
-          << " vs " << sizeof(HilsimModelInputs) << ", outputs " << info->outputs_size << " vs "
-          << sizeof(HilsimModelOutputs) << " bytes)";
+      msg << "C model '" << path_ << "': struct sizes differ from the host's (inputs " << info->inputs_size << " vs "
+          << sizeof(HilsimModelInputs) << ", outputs " << info->outputs_size << " vs " << sizeof(HilsimModelOutputs)
+          << " bytes)";
       throw CModelError(msg.str());
     }
     if (!(info->sample_time_s > 0.0) || !std::isfinite(info->sample_time_s)) {
@@ -168,8 +168,7 @@ void CModel::step(const ActuatorInput& input, const EnvironmentSample& env, cons
   sample_.state.p_ned_m = vec3(outputs_.position_ned_m);
   sample_.state.v_ned_m_s = vec3(outputs_.velocity_ned_m_s);
   sample_.state.q_ned_body =
-      Quat(outputs_.q_ned_body[0], outputs_.q_ned_body[1], outputs_.q_ned_body[2], outputs_.q_ned_body[3])
-          .normalized();
+      Quat(outputs_.q_ned_body[0], outputs_.q_ned_body[1], outputs_.q_ned_body[2], outputs_.q_ned_body[3]).normalized();
   sample_.state.omega_body_rad_s = vec3(outputs_.omega_body_rad_s);
   sample_.a_ned_m_s2 = vec3(outputs_.accel_ned_m_s2);
   sample_.angular_accel_body_rad_s2 = vec3(outputs_.angular_accel_body_rad_s2);

@@ -34,8 +34,7 @@ class CModelError : public std::runtime_error {
 class CModel final : public DynamicsModel {
  public:
   // parameters are passed to hilsim_model_set_parameter before initialize
-  explicit CModel(const std::string& library_path,
-                  const std::vector<std::pair<std::string, double>>& parameters = {});
+  explicit CModel(const std::string& library_path, const std::vector<std::pair<std::string, double>>& parameters = {});
   ~CModel() override;
   CModel(const CModel&) = delete;
   CModel& operator=(const CModel&) = delete;

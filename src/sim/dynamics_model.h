@@ -36,8 +36,8 @@ class DynamicsModel {
   virtual ~DynamicsModel() = default;
 
   virtual void reset(const RigidBodyState& initial) = 0;
-  virtual void step(const ActuatorInput& input, const EnvironmentSample& env,
-                    const ExternalWrench& external, double dt_s) = 0;
+  virtual void step(const ActuatorInput& input, const EnvironmentSample& env, const ExternalWrench& external,
+                    double dt_s) = 0;
   virtual const KinematicSample& sample() const = 0;
 
   // short model name, e.g. "x500" (the preset name or the C model's name)

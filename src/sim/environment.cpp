@@ -15,8 +15,9 @@ Environment::Environment(const EnvironmentConfig& config, const WorldQuery* worl
   if (m.source == MagneticFieldConfig::Source::kFixed) {
     field_ned_gauss_ = m.fixed_ned_gauss;
   } else {
-    const geo::WorldMagneticModel wmm =
-        m.cof_path.empty() ? geo::WorldMagneticModel::builtin() : geo::WorldMagneticModel(geo::load_wmm_cof_file(m.cof_path));
+    const geo::WorldMagneticModel wmm = m.cof_path.empty()
+                                            ? geo::WorldMagneticModel::builtin()
+                                            : geo::WorldMagneticModel(geo::load_wmm_cof_file(m.cof_path));
     field_ned_gauss_ =
         wmm.field_ned_gauss(config_.origin.lat_deg, config_.origin.lon_deg, config_.origin.alt_m, m.decimal_year);
   }
@@ -24,7 +25,8 @@ Environment::Environment(const EnvironmentConfig& config, const WorldQuery* worl
   if (config_.gravity == EnvironmentConfig::GravityModel::kWgs84) {
     const double lat = config_.origin.lat_deg, h = config_.origin.alt_m;
     gravity_origin_m_s2_ = geo::normal_gravity_m_s2(lat, h);
-    gravity_gradient_s2_ = (geo::normal_gravity_m_s2(lat, h + 100.0) - geo::normal_gravity_m_s2(lat, h - 100.0)) / 200.0;
+    gravity_gradient_s2_ =
+        (geo::normal_gravity_m_s2(lat, h + 100.0) - geo::normal_gravity_m_s2(lat, h - 100.0)) / 200.0;
   }
 }
 

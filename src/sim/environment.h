@@ -48,7 +48,7 @@ struct EnvironmentConfig {
   geo::GeodeticPosition origin{47.397742, 8.545594, 488.0};
   enum class GravityModel {
     kConstant,  // kStandardGravity, straight down
-    kWgs84,     // WGS-84 normal gravity at the origin latitude, with its height gradient
+    kWgs84,  // WGS-84 normal gravity at the origin latitude, with its height gradient
   };
   GravityModel gravity = GravityModel::kConstant;
   MagneticFieldConfig magnetic;

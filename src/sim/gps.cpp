@@ -20,8 +20,9 @@ Gps::Gps(const GpsConfig& config, double sim_rate_hz, std::uint64_t seed)
   const double gain = std::sqrt(1.0 - gm_phi_ * gm_phi_);
   gm_gain_h_ = config.horizontal_gm_stddev_m * gain;
   gm_gain_v_ = config.vertical_gm_stddev_m * gain;
-  gm_error_ned_m_ = Vec3(config.horizontal_gm_stddev_m * rng_.gaussian(), config.horizontal_gm_stddev_m * rng_.gaussian(),
-                         config.vertical_gm_stddev_m * rng_.gaussian());
+  gm_error_ned_m_ =
+      Vec3(config.horizontal_gm_stddev_m * rng_.gaussian(), config.horizontal_gm_stddev_m * rng_.gaussian(),
+           config.vertical_gm_stddev_m * rng_.gaussian());
   const double sigma_h = std::hypot(config.horizontal_gm_stddev_m, config.horizontal_noise_stddev_m);
   const double sigma_v = std::hypot(config.vertical_gm_stddev_m, config.vertical_noise_stddev_m);
   eph_m_ = config.reported_eph_m > 0.0 ? config.reported_eph_m : std::sqrt(2.0) * sigma_h;

@@ -47,7 +47,7 @@ struct GpsConfig {
 };
 
 struct GpsSample {
-  TimeNs t_ns = 0;        // when this output is emitted
+  TimeNs t_ns = 0;  // when this output is emitted
   TimeNs truth_t_ns = 0;  // instant of the truth it reports (t_ns - delay)
   double lat_deg = 0.0;
   double lon_deg = 0.0;

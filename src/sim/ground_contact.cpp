@@ -109,9 +109,9 @@ double GroundContact::resting_damping_rate_s(double mass_kg, const Mat3& inertia
   Eigen::Matrix<double, 6, 6> m_inv_sqrt = Eigen::Matrix<double, 6, 6>::Zero();
   m_inv_sqrt.topLeftCorner<3, 3>() = Mat3::Identity() / std::sqrt(mass_kg);
   const Eigen::SelfAdjointEigenSolver<Mat3> inertia_eig(inertia);
-  m_inv_sqrt.bottomRightCorner<3, 3>() =
-      inertia_eig.eigenvectors() * inertia_eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
-      inertia_eig.eigenvectors().transpose();
+  m_inv_sqrt.bottomRightCorner<3, 3>() = inertia_eig.eigenvectors() *
+                                         inertia_eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+                                         inertia_eig.eigenvectors().transpose();
   const Eigen::Matrix<double, 6, 6> a = m_inv_sqrt * d * m_inv_sqrt;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(0.5 * (a + a.transpose()));
   return eig.eigenvalues().maxCoeff();

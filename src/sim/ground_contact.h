@@ -27,12 +27,12 @@
 namespace hilsim::sim {
 
 struct GroundContactParams {
-  std::vector<Vec3> points_body_m;          // at most kMaxPoints
-  double stiffness_n_m = 3000.0;            // per point
-  double damping_n_s_m = 80.0;              // per point, along the normal
-  double friction_coefficient = 0.6;        // Coulomb mu
-  double viscous_friction_n_s_m = 1.0;      // per point, tangential
-  double slip_velocity_m_s = 0.05;          // Coulomb regularisation speed
+  std::vector<Vec3> points_body_m;  // at most kMaxPoints
+  double stiffness_n_m = 3000.0;  // per point
+  double damping_n_s_m = 80.0;  // per point, along the normal
+  double friction_coefficient = 0.6;  // Coulomb mu
+  double viscous_friction_n_s_m = 1.0;  // per point, tangential
+  double slip_velocity_m_s = 0.05;  // Coulomb regularisation speed
 
   static constexpr int kMaxPoints = 16;
 };
@@ -41,8 +41,8 @@ struct GroundContactParams {
 struct GroundContactResult {
   Vec3 force_ned_n = Vec3::Zero();
   Vec3 torque_body_n_m = Vec3::Zero();
-  bool touching = false;             // any point at or below the ground
-  double max_penetration_m = 0.0;    // deepest point below the ground, >= 0
+  bool touching = false;  // any point at or below the ground
+  double max_penetration_m = 0.0;  // deepest point below the ground, >= 0
 };
 
 class GroundContact {
@@ -81,16 +81,16 @@ class GroundContact {
 
 // A contact reported by the synthetic world.
 struct ContactReport {
-  Vec3 normal_ned = Vec3(0, 0, -1);   // unit, from the obstacle towards the vehicle
-  Vec3 point_ned_m = Vec3::Zero();    // where the contact acts
-  double normal_impulse_n_s = 0.0;    // impulse the world's solver applied along the normal
-  double interval_s = 0.0;            // interval the impulse was accumulated over (> 0)
-  double penetration_m = 0.0;         // depth when the world reports it, else 0
+  Vec3 normal_ned = Vec3(0, 0, -1);  // unit, from the obstacle towards the vehicle
+  Vec3 point_ned_m = Vec3::Zero();  // where the contact acts
+  double normal_impulse_n_s = 0.0;  // impulse the world's solver applied along the normal
+  double interval_s = 0.0;  // interval the impulse was accumulated over (> 0)
+  double penetration_m = 0.0;  // depth when the world reports it, else 0
 };
 
 struct ContactReactionParams {
-  double stiffness_n_m = 5000.0;   // on the reported penetration
-  double damping_n_s_m = 100.0;    // on the approach speed along the normal
+  double stiffness_n_m = 5000.0;  // on the reported penetration
+  double damping_n_s_m = 100.0;  // on the approach speed along the normal
 };
 
 // Reaction along the normal, never pulling:

@@ -67,8 +67,7 @@ class Imu {
   bool due(std::uint64_t step_index) const { return step_index % divisor_ == 0; }
 
   // one simulation step of truth; produces a sample and returns true when due
-  bool update(std::uint64_t step_index, TimeNs t_ns, const Vec3& specific_force_frd_m_s2,
-              const Vec3& omega_frd_rad_s);
+  bool update(std::uint64_t step_index, TimeNs t_ns, const Vec3& specific_force_frd_m_s2, const Vec3& omega_frd_rad_s);
   const ImuSample& sample() const { return sample_; }
   Vec3 accel_bias() const { return accel_noise_.bias(); }
   Vec3 gyro_bias() const { return gyro_noise_.bias(); }

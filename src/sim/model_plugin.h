@@ -53,13 +53,13 @@ extern "C" {
 typedef struct HilsimModelInstance HilsimModelInstance; /* opaque, owned by the library */
 
 typedef struct HilsimModelInfo {
-  uint32_t abi_version;       /* HILSIM_MODEL_ABI_VERSION the library was built against */
-  uint32_t inputs_size;       /* sizeof(HilsimModelInputs) in the library */
-  uint32_t outputs_size;      /* sizeof(HilsimModelOutputs) in the library */
-  int32_t actuator_count;     /* channels read from actuator_controls[0..] (1..16) */
-  double sample_time_s;       /* fixed step, > 0 */
-  double ground_clearance_m;  /* body origin above the lowest contact point, level */
-  const char* name;           /* short model name, static storage */
+  uint32_t abi_version; /* HILSIM_MODEL_ABI_VERSION the library was built against */
+  uint32_t inputs_size; /* sizeof(HilsimModelInputs) in the library */
+  uint32_t outputs_size; /* sizeof(HilsimModelOutputs) in the library */
+  int32_t actuator_count; /* channels read from actuator_controls[0..] (1..16) */
+  double sample_time_s; /* fixed step, > 0 */
+  double ground_clearance_m; /* body origin above the lowest contact point, level */
+  const char* name; /* short model name, static storage */
 } HilsimModelInfo;
 
 /* initial state for initialize */
@@ -73,26 +73,26 @@ typedef struct HilsimModelState {
 /* held constant over one step */
 typedef struct HilsimModelInputs {
   double actuator_controls[HILSIM_MODEL_MAX_ACTUATORS]; /* motors [0, 1], others [-1, 1] */
-  int32_t armed;                                        /* nonzero when armed */
+  int32_t armed; /* nonzero when armed */
   int32_t reserved0;
   double wind_ned_m_s[3];
   double air_density_kg_m3;
   double gravity_ned_m_s2[3];
-  double ground_z_ned_m;                                /* ground height under the vehicle */
+  double ground_z_ned_m; /* ground height under the vehicle */
   double external_force_ned_n[3];
   double external_torque_body_n_m[3];
-  double dt_s;                                          /* = sample_time_s */
+  double dt_s; /* = sample_time_s */
 } HilsimModelInputs;
 
 /* state at the end of the step */
 typedef struct HilsimModelOutputs {
   double position_ned_m[3];
   double velocity_ned_m_s[3];
-  double q_ned_body[4];                 /* w, x, y, z */
+  double q_ned_body[4]; /* w, x, y, z */
   double omega_body_rad_s[3];
-  double accel_ned_m_s2[3];             /* dv/dt, gravity's effect included */
+  double accel_ned_m_s2[3]; /* dv/dt, gravity's effect included */
   double angular_accel_body_rad_s2[3];
-  int32_t on_ground;                    /* nonzero when touching the ground */
+  int32_t on_ground; /* nonzero when touching the ground */
   int32_t reserved0;
 } HilsimModelOutputs;
 
@@ -109,8 +109,7 @@ HILSIM_MODEL_EXPORT int hilsim_model_initialize(HilsimModelInstance* instance, c
 HILSIM_MODEL_EXPORT int hilsim_model_step(HilsimModelInstance* instance, const HilsimModelInputs* inputs,
                                           HilsimModelOutputs* outputs);
 HILSIM_MODEL_EXPORT void hilsim_model_terminate(HilsimModelInstance* instance);
-HILSIM_MODEL_EXPORT int hilsim_model_set_parameter(HilsimModelInstance* instance, const char* name,
-                                                   double value);
+HILSIM_MODEL_EXPORT int hilsim_model_set_parameter(HilsimModelInstance* instance, const char* name, double value);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -104,8 +104,7 @@ MultirotorParams read_multirotor_params(const ConfigNode& root) {
   p.body.mass_kg = root.require_double("mass_kg", 1e-3, 1e4);
   const Vec3 diag = read_vec3(root.required("inertia_kg_m2"), 1e-7, 1e4);
   const Vec3 prod = get_vec3(root, "inertia_products_kg_m2", Vec3::Zero(), -1e4, 1e4);
-  p.body.inertia_body_kg_m2 << diag.x(), prod.x(), prod.y(), prod.x(), diag.y(), prod.z(), prod.y(), prod.z(),
-      diag.z();
+  p.body.inertia_body_kg_m2 << diag.x(), prod.x(), prod.y(), prod.x(), diag.y(), prod.z(), prod.y(), prod.z(), diag.z();
   p.reference_density_kg_m3 = root.get_double("reference_density_kg_m3", p.reference_density_kg_m3, 0.01, 10.0);
 
   // motor constants shared by all rotors

@@ -33,7 +33,7 @@ namespace hilsim::sim {
 
 // a model loaded from a C shared library (type: c_model)
 struct CModelConfig {
-  std::string library_path;                                // absolute, or relative to the preset file
+  std::string library_path;  // absolute, or relative to the preset file
   std::vector<std::pair<std::string, double>> parameters;  // passed to hilsim_model_set_parameter
 };
 

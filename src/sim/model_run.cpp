@@ -251,20 +251,55 @@ ModelRunOptions parse_model_run_args(const std::vector<std::string>& args) {
   if (have_throttle && have_commands) bad("--throttle and --commands: give one or the other");
   if (!o.plot_path.empty() && o.out_path.empty()) bad("--plot: needs --out FILE.csv (the figure is drawn from it)");
   const double steps = std::round(o.seconds * o.rate_hz);
-  if (steps < 1.0) bad("--seconds " + rate_text(o.seconds) + ": shorter than one step at --rate " + rate_text(o.rate_hz));
-  if (steps > 1e10) bad("--seconds " + rate_text(o.seconds) + ": more than 1e10 steps at --rate " + rate_text(o.rate_hz));
+  if (steps < 1.0)
+    bad("--seconds " + rate_text(o.seconds) + ": shorter than one step at --rate " + rate_text(o.rate_hz));
+  if (steps > 1e10)
+    bad("--seconds " + rate_text(o.seconds) + ": more than 1e10 steps at --rate " + rate_text(o.rate_hz));
   return o;
 }
 
 const std::vector<std::string>& model_run_csv_columns() {
-  static const std::vector<std::string> columns = {
-      "t_s",          "n_m",          "e_m",          "d_m",          "vn_m_s",        "ve_m_s",
-      "vd_m_s",       "qw",           "qx",           "qy",           "qz",            "roll_deg",
-      "pitch_deg",    "yaw_deg",      "p_rad_s",      "q_rad_s",      "r_rad_s",       "on_ground",
-      "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2", "gyro_x_rad_s", "gyro_y_rad_s",  "gyro_z_rad_s",
-      "mag_x_gauss",  "mag_y_gauss",  "mag_z_gauss",  "baro_pressure_hpa", "baro_temperature_c",
-      "baro_altitude_m", "gps_lat_deg", "gps_lon_deg", "gps_alt_m",   "gps_vn_m_s",    "gps_ve_m_s",
-      "gps_vd_m_s",   "gps_fix",      "imu_updated",  "mag_updated",  "baro_updated",  "gps_updated"};
+  static const std::vector<std::string> columns = {"t_s",
+                                                   "n_m",
+                                                   "e_m",
+                                                   "d_m",
+                                                   "vn_m_s",
+                                                   "ve_m_s",
+                                                   "vd_m_s",
+                                                   "qw",
+                                                   "qx",
+                                                   "qy",
+                                                   "qz",
+                                                   "roll_deg",
+                                                   "pitch_deg",
+                                                   "yaw_deg",
+                                                   "p_rad_s",
+                                                   "q_rad_s",
+                                                   "r_rad_s",
+                                                   "on_ground",
+                                                   "accel_x_m_s2",
+                                                   "accel_y_m_s2",
+                                                   "accel_z_m_s2",
+                                                   "gyro_x_rad_s",
+                                                   "gyro_y_rad_s",
+                                                   "gyro_z_rad_s",
+                                                   "mag_x_gauss",
+                                                   "mag_y_gauss",
+                                                   "mag_z_gauss",
+                                                   "baro_pressure_hpa",
+                                                   "baro_temperature_c",
+                                                   "baro_altitude_m",
+                                                   "gps_lat_deg",
+                                                   "gps_lon_deg",
+                                                   "gps_alt_m",
+                                                   "gps_vn_m_s",
+                                                   "gps_ve_m_s",
+                                                   "gps_vd_m_s",
+                                                   "gps_fix",
+                                                   "imu_updated",
+                                                   "mag_updated",
+                                                   "baro_updated",
+                                                   "gps_updated"};
   return columns;
 }
 
@@ -278,8 +313,9 @@ double hover_throttle(const MultirotorParams& params, double air_density_kg_m3, 
       std::sqrt(params.body.mass_kg * gravity_m_s2 / (params.motor.thrust_coefficient_n_s2 * sigma * lift_per_kf));
   const MotorParams& m = params.motor;
   const double u = (omega_h - m.omega_min_rad_s) / (m.omega_max_rad_s - m.omega_min_rad_s);
-  if (u > 1.0) bad("--throttle hover: '" + params.name + "' cannot hover (needs " + rate_text(omega_h) + " rad/s, max " +
-                   rate_text(m.omega_max_rad_s) + ")");
+  if (u > 1.0)
+    bad("--throttle hover: '" + params.name + "' cannot hover (needs " + rate_text(omega_h) + " rad/s, max " +
+        rate_text(m.omega_max_rad_s) + ")");
   return u < 0.0 ? 0.0 : u;
 }
 

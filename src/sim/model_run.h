@@ -62,27 +62,27 @@ struct CommandPoint {
 };
 
 struct ModelRunOptions {
-  std::string preset;                 // preset name or path (see model_preset.h)
+  std::string preset;  // preset name or path (see model_preset.h)
   double seconds = 10.0;
-  double rate_hz = 250.0;             // simulation rate
-  int decimation = 1;                 // a CSV row every this many steps
-  std::optional<double> throttle;     // every channel, [0, 1]
-  bool hover_throttle = false;        // --throttle hover
-  std::vector<CommandPoint> commands; // --commands (exclusive with throttle)
+  double rate_hz = 250.0;  // simulation rate
+  int decimation = 1;  // a CSV row every this many steps
+  std::optional<double> throttle;  // every channel, [0, 1]
+  bool hover_throttle = false;  // --throttle hover
+  std::vector<CommandPoint> commands;  // --commands (exclusive with throttle)
   bool armed = false;
-  double altitude_m = 0.0;            // start height above the resting height
-  std::optional<Vec3> wind_ned_m_s;   // mean wind, overrides the YAML
+  double altitude_m = 0.0;  // start height above the resting height
+  std::optional<Vec3> wind_ned_m_s;  // mean wind, overrides the YAML
   std::optional<std::uint64_t> seed;  // sensors and environment, overrides the YAML
-  std::string sensors_file;           // empty: default sensors and environment
-  std::string out_path;               // empty: standard output (used by the caller)
-  std::string plot_path;              // a PNG drawn from out_path (used by the caller)
+  std::string sensors_file;  // empty: default sensors and environment
+  std::string out_path;  // empty: standard output (used by the caller)
+  std::string plot_path;  // a PNG drawn from out_path (used by the caller)
   bool help = false;
 };
 
 struct ModelRunResult {
   std::uint64_t steps = 0;
   std::size_t rows = 0;
-  double throttle_used = 0.0;         // the --throttle value (or the hover throttle)
+  double throttle_used = 0.0;  // the --throttle value (or the hover throttle)
   KinematicSample final_truth;
 };
 
@@ -100,8 +100,7 @@ const std::vector<std::string>& model_run_csv_columns();
 // density `air_density_kg_m3` (all rotors equal, axes as given):
 //   omega_h = sqrt(m g / (k_F sigma sum_i(-a_i.z))), u = (omega_h - omega_min) / (omega_max - omega_min)
 // throws ModelRunError when the rotors cannot lift the vehicle
-double hover_throttle(const MultirotorParams& params, double air_density_kg_m3,
-                      double gravity_m_s2 = kStandardGravity);
+double hover_throttle(const MultirotorParams& params, double air_density_kg_m3, double gravity_m_s2 = kStandardGravity);
 
 // the run itself: CSV header and rows to `csv`; throws ModelRunError before the first row
 ModelRunResult run_model(const ModelRunOptions& options, std::ostream& csv);

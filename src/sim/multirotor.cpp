@@ -22,9 +22,9 @@ Multirotor::Multirotor(MultirotorParams params)
     : params_(std::move(params)), body_(params_.body), contact_(params_.ground_contact) {
   const std::string& n = params_.name;
   const int count = static_cast<int>(params_.rotors.size());
-  require(count >= 1 && count <= MultirotorParams::kMaxRotors, n,
-          "rotor count must be in [1, " + std::to_string(MultirotorParams::kMaxRotors) + "], got " +
-              std::to_string(count));
+  require(
+      count >= 1 && count <= MultirotorParams::kMaxRotors, n,
+      "rotor count must be in [1, " + std::to_string(MultirotorParams::kMaxRotors) + "], got " + std::to_string(count));
   const MotorParams& m = params_.motor;
   require(positive(m.thrust_coefficient_n_s2), n, "motor.thrust_coefficient_n_s2 must be positive");
   require(non_negative(m.moment_coefficient_m), n, "motor.moment_coefficient_m must be >= 0");
@@ -66,10 +66,10 @@ Multirotor::Multirotor(MultirotorParams params)
         c.position_body_m.cross(c.axis_body) - static_cast<double>(r.spin) * m.moment_coefficient_m * c.axis_body;
     all_axes_up_ = all_axes_up_ && c.axis_body == Vec3(0, 0, -1);
   }
-  contact_rate_s_ = params_.ground_contact.points_body_m.empty()
-                        ? 0.0
-                        : contact_.resting_damping_rate_s(params_.body.mass_kg, params_.body.inertia_body_kg_m2,
-                                                          kStandardGravity);
+  contact_rate_s_ =
+      params_.ground_contact.points_body_m.empty()
+          ? 0.0
+          : contact_.resting_damping_rate_s(params_.body.mass_kg, params_.body.inertia_body_kg_m2, kStandardGravity);
   reset(RigidBodyState{});
 }
 
@@ -242,7 +242,8 @@ void Multirotor::step(const ActuatorInput& input, const EnvironmentSample& env, 
   // battery: charge drawn at the current of the last step, then the new current
   if (b.enabled) {
     state_.battery_used_ah += state_.battery_current_a * dt_s / 3600.0;
-    const double v_oc = std::max(b.voltage_empty_v, b.voltage_full_v - b.voltage_drop_v_per_ah * state_.battery_used_ah);
+    const double v_oc =
+        std::max(b.voltage_empty_v, b.voltage_full_v - b.voltage_drop_v_per_ah * state_.battery_used_ah);
     const double k_f = m.thrust_coefficient_n_s2 * env.air_density_kg_m3 / params_.reference_density_kg_m3;
     double shaft_power_w = 0.0;
     for (int i = 0; i < rotor_count_; ++i) {

@@ -58,21 +58,21 @@
 namespace hilsim::sim {
 
 struct RotorParams {
-  static constexpr int kSpinCcw = 1;   // counter-clockwise seen from above
-  static constexpr int kSpinCw = -1;   // clockwise seen from above
+  static constexpr int kSpinCcw = 1;  // counter-clockwise seen from above
+  static constexpr int kSpinCw = -1;  // clockwise seen from above
   Vec3 position_body_m = Vec3::Zero();
-  Vec3 axis_body = Vec3(0, 0, -1);     // thrust direction (unit; up is -z in FRD)
+  Vec3 axis_body = Vec3(0, 0, -1);  // thrust direction (unit; up is -z in FRD)
   int spin = kSpinCcw;
 };
 
 struct MotorParams {
   double thrust_coefficient_n_s2 = 8.54858e-6;  // k_F: F = k_F ω²  (N per (rad/s)²)
-  double moment_coefficient_m = 0.016;          // k_M: reaction torque per thrust (N m / N)
-  double omega_min_rad_s = 150.0;               // armed, command 0
-  double omega_max_rad_s = 1000.0;              // command 1
+  double moment_coefficient_m = 0.016;  // k_M: reaction torque per thrust (N m / N)
+  double omega_min_rad_s = 150.0;  // armed, command 0
+  double omega_max_rad_s = 1000.0;  // command 1
   double time_constant_up_s = 0.0125;
   double time_constant_down_s = 0.025;
-  double rotor_drag_coefficient = 8.06e-5;      // c_rd: N per (rad/s · m/s)
+  double rotor_drag_coefficient = 8.06e-5;  // c_rd: N per (rad/s · m/s)
   // ESC command law. Negative (default): speed linear in the command,
   // ω = ω_min + (ω_max − ω_min) u. In [0, 1]: thrust-linearising ESC with
   // PX4's THR_MDL_FAC form, F/F_max = (1 − f) u + f u², i.e.
@@ -82,19 +82,19 @@ struct MotorParams {
 };
 
 struct BodyDragParams {
-  Vec3 linear_n_s_m = Vec3::Zero();             // per body axis, N per m/s
-  Vec3 quadratic_n_s2_m2 = Vec3::Zero();        // per body axis, N per (m/s)²
-  Vec3 angular_n_m_s_rad = Vec3::Zero();        // per body axis, N m per rad/s
+  Vec3 linear_n_s_m = Vec3::Zero();  // per body axis, N per m/s
+  Vec3 quadratic_n_s2_m2 = Vec3::Zero();  // per body axis, N per (m/s)²
+  Vec3 angular_n_m_s_rad = Vec3::Zero();  // per body axis, N m per rad/s
 };
 
 struct BatteryParams {
   bool enabled = false;
   double voltage_full_v = 16.8;
-  double voltage_nominal_v = 16.8;     // voltage at which k_F and ω_max hold
-  double voltage_empty_v = 13.2;       // floor of the open-circuit voltage
+  double voltage_nominal_v = 16.8;  // voltage at which k_F and ω_max hold
+  double voltage_empty_v = 13.2;  // floor of the open-circuit voltage
   double voltage_drop_v_per_ah = 0.7;  // k: open-circuit drop per Ah drawn
   double internal_resistance_ohm = 0.02;
-  double efficiency = 0.7;             // shaft power / electrical power
+  double efficiency = 0.7;  // shaft power / electrical power
   double idle_current_a = 0.5;
 };
 
@@ -102,7 +102,7 @@ struct MultirotorParams {
   static constexpr int kMaxRotors = 12;
   std::string name = "multirotor";
   RigidBodyParams body;
-  std::vector<RotorParams> rotors;     // 1..kMaxRotors, in actuator channel order
+  std::vector<RotorParams> rotors;  // 1..kMaxRotors, in actuator channel order
   MotorParams motor;
   BodyDragParams drag;
   GroundContactParams ground_contact;
@@ -116,7 +116,7 @@ struct MultirotorState {
   std::array<double, MultirotorParams::kMaxRotors> rotor_omega_rad_s{};
   double battery_used_ah = 0.0;
   double battery_current_a = 0.0;
-  double battery_voltage_v = 0.0;      // terminal voltage (V_full after reset)
+  double battery_voltage_v = 0.0;  // terminal voltage (V_full after reset)
 };
 
 class Multirotor final : public DynamicsModel {
@@ -151,7 +151,7 @@ class Multirotor final : public DynamicsModel {
   struct RotorConst {
     Vec3 position_body_m;
     Vec3 axis_body;
-    Vec3 torque_per_thrust_m;   // r × a - s k_M a
+    Vec3 torque_per_thrust_m;  // r × a - s k_M a
   };
   void refresh_sample(const EnvironmentSample& env, const ExternalWrench& external);
 
@@ -159,7 +159,7 @@ class Multirotor final : public DynamicsModel {
   RigidBody body_;
   GroundContact contact_;
   int rotor_count_ = 0;
-  bool all_axes_up_ = true;   // every thrust axis is exactly -z (fast path)
+  bool all_axes_up_ = true;  // every thrust axis is exactly -z (fast path)
   std::array<RotorConst, MultirotorParams::kMaxRotors> rotor_{};
   MultirotorState state_;
   KinematicSample sample_;
@@ -169,7 +169,7 @@ class Multirotor final : public DynamicsModel {
   double decay_up_half_ = 0.0, decay_down_half_ = 0.0;
   double decay_up_sub_half_ = 0.0, decay_down_sub_half_ = 0.0;
   double contact_rate_s_ = 0.0;  // fastest resting contact damping mode (1/s)
-  int contact_substeps_ = 1;     // sub-steps per step while a contact may touch
+  int contact_substeps_ = 1;  // sub-steps per step while a contact may touch
 
  public:
   // sub-steps a step of the last dt takes near the ground (1 in flight)

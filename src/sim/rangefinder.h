@@ -32,7 +32,7 @@ struct RangefinderConfig {
   double min_distance_m = 0.1;
   double max_distance_m = 40.0;
   NoiseModelConfig noise{0.003, 0.0, 0.0, 0.0};  // m: sigma about 2 cm at 50 Hz
-  Vec3 position_frd_m = Vec3::Zero();           // mount point on the body
+  Vec3 position_frd_m = Vec3::Zero();  // mount point on the body
 };
 
 struct RangeSample {

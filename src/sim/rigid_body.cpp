@@ -18,8 +18,8 @@ RigidBodyState add_scaled(const RigidBodyState& x, const RigidBodyDerivative& dx
 
 RigidBody::RigidBody(const RigidBodyParams& params) : params_(params) {
   if (!(params.mass_kg > 0.0) || !std::isfinite(params.mass_kg)) {
-    throw std::invalid_argument("rigid body: mass must be positive and finite, got " +
-                                std::to_string(params.mass_kg) + " kg");
+    throw std::invalid_argument("rigid body: mass must be positive and finite, got " + std::to_string(params.mass_kg) +
+                                " kg");
   }
   const Mat3& inertia = params.inertia_body_kg_m2;
   if (!inertia.allFinite() || (inertia - inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * inertia.norm()) {
@@ -47,10 +47,9 @@ RigidBodyDerivative RigidBody::derivative(const RigidBodyState& x, const Wrench&
   // q' = 1/2 q ⊗ (0, ω), written out in (w, x, y, z) order
   const Quat& q = x.q_ned_body;
   const Vec3& om = x.omega_body_rad_s;
-  d.q_dot = 0.5 * Vec4(-q.x() * om.x() - q.y() * om.y() - q.z() * om.z(),
-                       q.w() * om.x() + q.y() * om.z() - q.z() * om.y(),
-                       q.w() * om.y() - q.x() * om.z() + q.z() * om.x(),
-                       q.w() * om.z() + q.x() * om.y() - q.y() * om.x());
+  d.q_dot =
+      0.5 * Vec4(-q.x() * om.x() - q.y() * om.y() - q.z() * om.z(), q.w() * om.x() + q.y() * om.z() - q.z() * om.y(),
+                 q.w() * om.y() - q.x() * om.z() + q.z() * om.x(), q.w() * om.z() + q.x() * om.y() - q.y() * om.x());
 
   // Euler's equations with the gyroscopic term
   const Vec3 h_body = params_.inertia_body_kg_m2 * om;

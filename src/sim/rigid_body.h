@@ -109,12 +109,12 @@ RigidBodyState RigidBody::step(const RigidBodyState& x, double h, Integrator met
   out.p_ned_m = x.p_ned_m + h6 * (k1.v_ned_m_s + 2.0 * (k2.v_ned_m_s + k3.v_ned_m_s) + k4.v_ned_m_s);
   out.v_ned_m_s = x.v_ned_m_s + h6 * (k1.a_ned_m_s2 + 2.0 * (k2.a_ned_m_s2 + k3.a_ned_m_s2) + k4.a_ned_m_s2);
   const Vec4 dq = h6 * (k1.q_dot + 2.0 * (k2.q_dot + k3.q_dot) + k4.q_dot);
-  out.q_ned_body = Quat(x.q_ned_body.w() + dq[0], x.q_ned_body.x() + dq[1], x.q_ned_body.y() + dq[2],
-                        x.q_ned_body.z() + dq[3]);
+  out.q_ned_body =
+      Quat(x.q_ned_body.w() + dq[0], x.q_ned_body.x() + dq[1], x.q_ned_body.y() + dq[2], x.q_ned_body.z() + dq[3]);
   out.omega_body_rad_s =
-      x.omega_body_rad_s + h6 * (k1.angular_accel_body_rad_s2 +
-                                 2.0 * (k2.angular_accel_body_rad_s2 + k3.angular_accel_body_rad_s2) +
-                                 k4.angular_accel_body_rad_s2);
+      x.omega_body_rad_s +
+      h6 * (k1.angular_accel_body_rad_s2 + 2.0 * (k2.angular_accel_body_rad_s2 + k3.angular_accel_body_rad_s2) +
+            k4.angular_accel_body_rad_s2);
   out.q_ned_body.normalize();
   return out;
 }

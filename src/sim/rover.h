@@ -25,11 +25,11 @@ namespace hilsim::sim {
 
 struct RoverParams {
   std::string name = "rover";
-  double track_width_m = 0.3;          // distance between the wheel contact lines
+  double track_width_m = 0.3;  // distance between the wheel contact lines
   double wheel_radius_m = 0.06;
-  double max_speed_m_s = 2.0;          // ground speed of a wheel at command 1
+  double max_speed_m_s = 2.0;  // ground speed of a wheel at command 1
   double motor_time_constant_s = 0.1;
-  double ride_height_m = 0.06;         // body origin above the ground
+  double ride_height_m = 0.06;  // body origin above the ground
 };
 
 struct RoverState {

@@ -105,8 +105,8 @@ ImuConfig read_imu_config(const ConfigNode& node, double sim_rate_hz) {
 MagnetometerConfig read_magnetometer_config(const ConfigNode& node, double sim_rate_hz) {
   MagnetometerConfig c;
   if (!node.defined()) return c;
-  node.expect_keys(with_noise_keys({"enabled", "rate_hz", "delay_samples", "delay_s", "constant_bias", "scale",
-                                    "range_gauss"}));
+  node.expect_keys(
+      with_noise_keys({"enabled", "rate_hz", "delay_samples", "delay_s", "constant_bias", "scale", "range_gauss"}));
   c.enabled = node.get_bool("enabled", c.enabled);
   c.rate_hz = read_rate(node, c.rate_hz, sim_rate_hz);
   c.delay_samples = read_delay(node, c.delay_samples, c.rate_hz);
@@ -179,8 +179,8 @@ AirspeedConfig read_airspeed_config(const ConfigNode& node, double sim_rate_hz) 
 RangefinderConfig read_rangefinder_config(const ConfigNode& node, double sim_rate_hz) {
   RangefinderConfig c;
   if (!node.defined()) return c;
-  node.expect_keys(with_noise_keys({"enabled", "rate_hz", "delay_samples", "delay_s", "min_distance_m",
-                                    "max_distance_m", "position_frd_m"}));
+  node.expect_keys(with_noise_keys(
+      {"enabled", "rate_hz", "delay_samples", "delay_s", "min_distance_m", "max_distance_m", "position_frd_m"}));
   c.enabled = node.get_bool("enabled", c.enabled);
   c.rate_hz = read_rate(node, c.rate_hz, sim_rate_hz);
   c.delay_samples = read_delay(node, c.delay_samples, c.rate_hz);
@@ -252,7 +252,8 @@ WindConfig read_wind_config(const ConfigNode& node) {
   if (const ConfigNode t = node["turbulence"]; t.defined()) {
     t.expect_keys({"enabled", "wind_speed_20ft_m_s", "min_reference_speed_m_s"});
     c.turbulence.enabled = t.get_bool("enabled", c.turbulence.enabled);
-    c.turbulence.wind_speed_20ft_m_s = t.get_double("wind_speed_20ft_m_s", c.turbulence.wind_speed_20ft_m_s, -1.0, 100.0);
+    c.turbulence.wind_speed_20ft_m_s =
+        t.get_double("wind_speed_20ft_m_s", c.turbulence.wind_speed_20ft_m_s, -1.0, 100.0);
     c.turbulence.min_reference_speed_m_s =
         t.get_double("min_reference_speed_m_s", c.turbulence.min_reference_speed_m_s, 0.01, 100.0);
   }

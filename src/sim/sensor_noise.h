@@ -34,7 +34,7 @@ struct NoiseModelConfig {
   double noise_density = 0.0;
   double bias_random_walk = 0.0;
   double bias_correlation_time_s = 0.0;  // 0: pure random walk
-  double turn_on_bias_stddev = 0.0;      // drawn once when the sensor is built
+  double turn_on_bias_stddev = 0.0;  // drawn once when the sensor is built
 };
 
 // One scalar channel's state. The generator is passed in so that a sensor's

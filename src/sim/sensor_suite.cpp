@@ -30,8 +30,8 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
   out_.range_updated = false;
   out_.optical_flow_updated = false;
 
-  if (imu_ && imu_->update(step_index, t_ns, specific_force_frd_m_s2(kin, env_sample.gravity_ned_m_s2),
-                           s.omega_body_rad_s)) {
+  if (imu_ &&
+      imu_->update(step_index, t_ns, specific_force_frd_m_s2(kin, env_sample.gravity_ned_m_s2), s.omega_body_rad_s)) {
     out_.imu = imu_->sample();
     out_.hil_fields_updated |= f::kAccel | f::kGyro;
   }
@@ -45,8 +45,8 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
   }
   if (airspeed_ && airspeed_->due(step_index)) {
     const AtmosphereSample air = env.atmosphere(s.p_ned_m);
-    out_.airspeed =
-        airspeed_->measure(t_ns, s.q_ned_body, s.v_ned_m_s, env_sample.wind_ned_m_s, air.density_kg_m3, air.temperature_k);
+    out_.airspeed = airspeed_->measure(t_ns, s.q_ned_body, s.v_ned_m_s, env_sample.wind_ned_m_s, air.density_kg_m3,
+                                       air.temperature_k);
     out_.hil_fields_updated |= f::kDiffPressure;
   }
   if (gps_ && gps_->due(step_index)) {

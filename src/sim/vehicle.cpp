@@ -28,8 +28,7 @@ Vehicle::Vehicle(std::unique_ptr<DynamicsModel> model, VehicleSetup setup, const
     const double ratio = dt_s_ / st;
     if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
       throw std::invalid_argument("vehicle '" + setup_.name + "': the simulation step " + std::to_string(dt_s_) +
-                                  " s is not a whole multiple of the model's sample time " + std::to_string(st) +
-                                  " s");
+                                  " s is not a whole multiple of the model's sample time " + std::to_string(st) + " s");
   }
   start_ = setup_.initial;
   if (setup_.start_on_ground) {

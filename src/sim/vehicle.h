@@ -29,10 +29,10 @@ namespace hilsim::sim {
 struct VehicleSetup {
   std::string name = "vehicle";
   double sim_rate_hz = 250.0;
-  RigidBodyState initial;          // where it starts; put on the ground if start_on_ground
-  bool start_on_ground = true;     // z from the ground and the model's clearance
+  RigidBodyState initial;  // where it starts; put on the ground if start_on_ground
+  bool start_on_ground = true;  // z from the ground and the model's clearance
   EnvironmentConfig environment;
-  SensorSuiteConfig sensors;       // sensors.sim_rate_hz is set from sim_rate_hz
+  SensorSuiteConfig sensors;  // sensors.sim_rate_hz is set from sim_rate_hz
 };
 
 class Vehicle {

@@ -50,7 +50,7 @@ struct ExternalWrench {
 // The accelerometer measures specific force R_body_ned * (a_ned - g_ned).
 struct KinematicSample {
   RigidBodyState state;
-  Vec3 a_ned_m_s2 = Vec3::Zero();            // dv/dt in NED (includes gravity's effect)
+  Vec3 a_ned_m_s2 = Vec3::Zero();  // dv/dt in NED (includes gravity's effect)
   Vec3 angular_accel_body_rad_s2 = Vec3::Zero();
   bool on_ground = false;
 };

@@ -58,9 +58,11 @@ WindModel::WindModel(const WindConfig& config, std::uint64_t seed)
   const Vec3& mean = config_.mean_ned_m_s;
   const double horizontal = std::hypot(mean.x(), mean.y());
   const double psi = horizontal > 1e-9 ? std::atan2(mean.y(), mean.x()) : 0.0;
+  // clang-format off
   r_ned_wind_ << std::cos(psi), -std::sin(psi), 0.0,
                  std::sin(psi), std::cos(psi), 0.0,
                  0.0, 0.0, 1.0;
+  // clang-format on
   w20_m_s_ = tc.wind_speed_20ft_m_s >= 0.0 ? tc.wind_speed_20ft_m_s : horizontal;
   reference_speed_m_s_ = std::max(horizontal, tc.min_reference_speed_m_s);
 

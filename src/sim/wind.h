@@ -39,10 +39,10 @@ namespace hilsim::sim {
 
 struct GustConfig {
   bool enabled = false;
-  double amplitude_m_s = 3.0;     // peak gust speed A
-  double duration_s = 2.0;        // D, start to end of one gust
+  double amplitude_m_s = 3.0;  // peak gust speed A
+  double duration_s = 2.0;  // D, start to end of one gust
   double mean_interval_s = 20.0;  // mean time between gust starts
-  double vertical_fraction = 0.0; // vertical part, as a fraction of A (random sign)
+  double vertical_fraction = 0.0;  // vertical part, as a fraction of A (random sign)
 };
 
 struct TurbulenceConfig {
@@ -83,9 +83,9 @@ class WindModel {
  private:
   // exact discrete filter coefficients for one step of dt at the present scales
   struct Discrete {
-    double phi_u = 0, gain_u = 0;                  // first order (u)
-    double phi = 0, phi_a = 0;                     // second order: e^{-a}, a e^{-a}
-    double l11 = 0, l21 = 0, l22 = 0;              // Cholesky factor of the step covariance / sigma^2
+    double phi_u = 0, gain_u = 0;  // first order (u)
+    double phi = 0, phi_a = 0;  // second order: e^{-a}, a e^{-a}
+    double l11 = 0, l21 = 0, l22 = 0;  // Cholesky factor of the step covariance / sigma^2
   };
   static Discrete discretise(double dt_s, double time_constant_s);
   void update_scales(double height_agl_m);
@@ -112,7 +112,7 @@ class WindModel {
   DrydenParameters dryden_;
   double cached_dt_s_ = -1.0;
   Discrete disc_u_, disc_v_, disc_w_;
-  double u_ = 0.0;          // u state (m/s)
+  double u_ = 0.0;  // u state (m/s)
   double v1_ = 0.0, v2_ = 0.0;  // v filter states, unit-sigma
   double w1_ = 0.0, w2_ = 0.0;  // w filter states, unit-sigma
   Vec3 uvw_m_s_ = Vec3::Zero();

@@ -99,7 +99,8 @@ TEST(FlightControllerTest, ReportsSensorsPresentAndHealthy) {
   EXPECT_TRUE(s.home_set);
   // the estimate in geodetic terms is where the simulation says, within the GPS error
   const geo::GeodeticPosition truth = h.vehicle().environment().geodesy().geodetic_from_ned(h.truth_p());
-  const Vec3 d = h.vehicle().environment().geodesy().ned_from_geodetic({s.estimate.lat_deg, s.estimate.lon_deg, s.estimate.alt_msl_m});
+  const Vec3 d = h.vehicle().environment().geodesy().ned_from_geodetic(
+      {s.estimate.lat_deg, s.estimate.lon_deg, s.estimate.alt_msl_m});
   EXPECT_LT(std::hypot(d.x() - h.truth_p().x(), d.y() - h.truth_p().y()), 2.0);
   (void)truth;
 

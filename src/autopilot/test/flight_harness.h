@@ -43,8 +43,8 @@ struct ModelMismatch {
 };
 
 struct FlightHarnessOptions {
-  std::string model = "x500";      // the simulated preset (models/presets)
-  std::string airframe;            // the autopilot's airframe (airframes/); empty: same name as model
+  std::string model = "x500";  // the simulated preset (models/presets)
+  std::string airframe;  // the autopilot's airframe (airframes/); empty: same name as model
   ModelMismatch mismatch;
   double sim_rate_hz = 250.0;
   std::uint64_t seed = 7;

@@ -97,7 +97,8 @@ TEST(FlightTest, HoldFollowsTheGpsWander) {
   const Vec3 gps0 = h.gps_error();
   const double max_error = hold_error(h, 20.0);
   const double wander = horizontal(h.gps_error() - gps0);
-  std::printf("[hover x500, GPS wander on] max 3D error %.3f m (the receiver's error moved %.3f m)\n", max_error, wander);
+  std::printf("[hover x500, GPS wander on] max 3D error %.3f m (the receiver's error moved %.3f m)\n", max_error,
+              wander);
   EXPECT_LT(max_error, 1.0);
 }
 
@@ -128,8 +129,10 @@ void fly_square_mission(FlightHarness& h, bool judge_by_truth) {
       const double d = horizontal(e.truth_p_ned_m - c);
       const double dz = std::abs(-e.truth_p_ned_m.z() - 0.2 - 10.0);
       const double d_gps = horizontal(e.truth_p_ned_m + e.gps_error_ned_m - c);
-      std::printf("[mission] waypoint %d reached at %.2f m horizontally, %.2f m vertically from it; GPS-indicated %.2f m (GPS error there %.2f m)\n",
-                  e.event.seq, d, dz, d_gps, horizontal(e.gps_error_ned_m));
+      std::printf(
+          "[mission] waypoint %d reached at %.2f m horizontally, %.2f m vertically from it; GPS-indicated %.2f m (GPS "
+          "error there %.2f m)\n",
+          e.event.seq, d, dz, d_gps, horizontal(e.gps_error_ned_m));
       if (judge_by_truth) {
         EXPECT_LT(std::hypot(d, dz), 1.0) << "waypoint " << e.event.seq;
       } else {
@@ -219,9 +222,11 @@ TEST(FlightTest, GyroBiasStepInFlightKeepsThePosition) {
     if (h.t_s() > start + 20.0) settled_error = std::max(settled_error, e);
   }
   const Vec3 bg = h.fc().estimator().gyro_bias_rad_s();
-  std::printf("[gyro bias step] max 3D error %.2f m over 30 s, %.2f m in the last 10 s; bias estimate (%.3f, %.3f, %.3f) rad/s; GPS resets %llu\n",
-              max_error, settled_error, bg.x(), bg.y(), bg.z(),
-              static_cast<unsigned long long>(h.fc().estimator().counters().gps_resets));
+  std::printf(
+      "[gyro bias step] max 3D error %.2f m over 30 s, %.2f m in the last 10 s; bias estimate (%.3f, %.3f, %.3f) "
+      "rad/s; GPS resets %llu\n",
+      max_error, settled_error, bg.x(), bg.y(), bg.z(),
+      static_cast<unsigned long long>(h.fc().estimator().counters().gps_resets));
   EXPECT_LT(lost_at, 0.0) << "position estimate lost at t = " << lost_at << " s";
   EXPECT_EQ(h.status().mode, FlightMode::kHold);
   // a 4 deg/s step tilts the vehicle before the bias is learned: a transient of
@@ -286,15 +291,18 @@ TEST_P(ModelMismatchTest, HoldsAndFliesTheSquare) {
   // the true hover thrust of the simulated vehicle (normalised to its full
   // thrust, which the air density at the hold altitude scales)
   const auto& mr = dynamic_cast<const sim::Multirotor&>(h.vehicle().model());
-  const double sigma = h.vehicle().environment().atmosphere(h.truth_p()).density_kg_m3 /
-                       mr.params().reference_density_kg_m3;
+  const double sigma =
+      h.vehicle().environment().atmosphere(h.truth_p()).density_kg_m3 / mr.params().reference_density_kg_m3;
   const double true_hover = mr.params().body.mass_kg * kStandardGravity /
                             (4.0 * sigma * mr.params().motor.thrust_coefficient_n_s2 *
                              mr.params().motor.omega_max_rad_s * mr.params().motor.omega_max_rad_s);
   const double max_error = hold_error(h, 20.0);
   const double learnt = h.fc().status().hover_thrust;
-  std::printf("[mismatch %s] simulated mass %.3f kg, Ixx %.4f kg m^2; hover thrust: airframe %.3f, true %.3f, learnt %.3f; 20 s hold max error %.3f m\n",
-              GetParam().name, mr.params().body.mass_kg, mr.params().body.inertia_body_kg_m2(0, 0), h.fc().parameters().get("MPC_THR_HOVER"), true_hover, learnt, max_error);
+  std::printf(
+      "[mismatch %s] simulated mass %.3f kg, Ixx %.4f kg m^2; hover thrust: airframe %.3f, true %.3f, learnt %.3f; 20 "
+      "s hold max error %.3f m\n",
+      GetParam().name, mr.params().body.mass_kg, mr.params().body.inertia_body_kg_m2(0, 0),
+      h.fc().parameters().get("MPC_THR_HOVER"), true_hover, learnt, max_error);
   EXPECT_NEAR(learnt, true_hover, 0.03);
   EXPECT_LT(max_error, 0.3);
   ASSERT_TRUE(h.fc().land().accepted());
@@ -334,7 +342,8 @@ TEST(FlightTest, OffboardPositionThenVelocityThenTimeoutHolds) {
   h.run_for(15.0);
   EXPECT_EQ(h.status().mode, FlightMode::kOffboard);
   const Vec3 moved = h.truth_p() - truth0;
-  std::printf("[offboard] position setpoint (10, -5, -3) m: moved (%.2f, %.2f, %.2f) m\n", moved.x(), moved.y(), moved.z());
+  std::printf("[offboard] position setpoint (10, -5, -3) m: moved (%.2f, %.2f, %.2f) m\n", moved.x(), moved.y(),
+              moved.z());
   EXPECT_LT((moved - Vec3(10.0, -5.0, -3.0)).norm(), 0.5 + horizontal(h.gps_error() - gps0));
   EXPECT_NEAR(euler_from_quat(h.vehicle().truth().state.q_ned_body).yaw_rad, 0.5, 0.05);
 
@@ -371,7 +380,8 @@ TEST(FlightTest, ReturnToLaunchFromThirtyMetres) {
   takeoff_to(h, 10.0);
   const geo::GeodeticPosition away = h.vehicle().environment().geodesy().geodetic_from_ned(Vec3(0.0, 30.0, 0.0));
   ASSERT_TRUE(h.fc().reposition(away.lat_deg, away.lon_deg, NAN).accepted());
-  ASSERT_TRUE(h.run_until([&] { return horizontal(h.truth_p() - home_truth - Vec3(0, 30, 0)) < 1.5 && h.truth_v().norm() < 0.3; }, 30.0));
+  ASSERT_TRUE(h.run_until(
+      [&] { return horizontal(h.truth_p() - home_truth - Vec3(0, 30, 0)) < 1.5 && h.truth_v().norm() < 0.3; }, 30.0));
   ASSERT_TRUE(h.fc().return_to_launch().accepted());
   double max_height = 0.0;
   h.set_hook([&](FlightHarness& hh) { max_height = std::max(max_height, -hh.truth_p().z()); });

@@ -52,7 +52,7 @@ TEST_F(HilLinkTest, AnswersEveryHilSensorWithOneActuatorMessageOfTheSameTime) {
     EXPECT_EQ(acts[k].time_usec, times[k]);
     EXPECT_EQ(acts[k].flags, HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP);
     EXPECT_EQ(acts[k].mode, MAV_MODE_FLAG_CUSTOM_MODE_ENABLED);  // disarmed
-    for (float u : acts[k].controls) EXPECT_EQ(u, 0.0f);         // disarmed: all zero
+    for (float u : acts[k].controls) EXPECT_EQ(u, 0.0f);  // disarmed: all zero
   }
   EXPECT_EQ(link.counters().imu, 50u);
   EXPECT_EQ(link.counters().mag, 50u);
@@ -106,9 +106,9 @@ TEST_F(HilLinkTest, HitlStampsOnReceiptAndNeverAsksForGroundTruth) {
   out.clear();
   const auto c = link.consume(sim.frame(sensor(999999999)), 777);
   EXPECT_TRUE(c.imu);
-  EXPECT_EQ(c.sensor_time_us, 777u);      // the board's clock, not the simulator's
-  EXPECT_EQ(link.sim_time_us(), 0u);      // not a lockstep clock
-  EXPECT_TRUE(out.empty());               // consume() alone sends nothing
+  EXPECT_EQ(c.sensor_time_us, 777u);  // the board's clock, not the simulator's
+  EXPECT_EQ(link.sim_time_us(), 0u);  // not a lockstep clock
+  EXPECT_TRUE(out.empty());  // consume() alone sends nothing
   link.send_actuators(800, fc.update(800), out);
   const auto acts = testing::messages<HilActuatorControls>(out);
   ASSERT_EQ(acts.size(), 1u);

@@ -17,7 +17,8 @@ PositionSetpoint at(const Vec3& p, double yaw = 0.0) {
 TEST(PositionControlTest, HoverAtTheSetpointIsLevelAtHoverThrust) {
   PositionControl pc;
   pc.set_hover_thrust(0.6);
-  const PositionControlOutput out = pc.update(at(Vec3(1, 2, -10), 0.7), Vec3(1, 2, -10), Vec3::Zero(), Vec3::Zero(), 0.004, true);
+  const PositionControlOutput out =
+      pc.update(at(Vec3(1, 2, -10), 0.7), Vec3(1, 2, -10), Vec3::Zero(), Vec3::Zero(), 0.004, true);
   EXPECT_NEAR(out.thrust, 0.6, 1e-9);
   const EulerAngles e = euler_from_quat(out.q_sp);
   EXPECT_NEAR(e.roll_rad, 0.0, 1e-9);
@@ -29,7 +30,8 @@ TEST(PositionControlTest, PositionErrorTiltsTowardsTheTarget) {
   PositionControl pc;
   pc.set_hover_thrust(0.5);
   PositionControlOutput out;
-  for (int i = 0; i < 100; ++i) out = pc.update(at(Vec3(10, 0, 0)), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.004, true);
+  for (int i = 0; i < 100; ++i)
+    out = pc.update(at(Vec3(10, 0, 0)), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.004, true);
   // north is ahead: nose down (negative pitch), thrust up to keep the height
   EXPECT_LT(euler_from_quat(out.q_sp).pitch_rad, -0.05);
   EXPECT_GT(out.thrust, 0.5);
@@ -57,7 +59,8 @@ TEST(PositionControlTest, BrakingBoundAvoidsOvershoot) {
   PositionControlOutput out;
   for (int i = 0; i < 1000; ++i) out = pc.update(sp, Vec3(0.5 - 0.02, 0, 0), Vec3::Zero(), Vec3::Zero(), 0.004, true);
   // 2 cm away: sqrt(a d) is below the P term's limit only far away; here P rules
-  EXPECT_NEAR(out.v_sp_ned_m_s.x(), std::min(pc.params().xy_p * 0.02, std::sqrt(pc.params().acc_hor_m_s2 * 0.02)), 1e-9);
+  EXPECT_NEAR(out.v_sp_ned_m_s.x(), std::min(pc.params().xy_p * 0.02, std::sqrt(pc.params().acc_hor_m_s2 * 0.02)),
+              1e-9);
 }
 
 TEST(PositionControlTest, TiltAndThrustLimits) {

@@ -46,7 +46,7 @@ TEST(RateControlTest, IntegratorClampsAndFreezesWhenSaturated) {
   rc.set_saturation(true, false);
   for (int i = 0; i < 10; ++i) rc.update(Vec3(1.0, 0, 1.0), Vec3::Zero(), 0.004, true);
   EXPECT_NEAR(rc.integral().x(), 0.04, 1e-12);  // the first step starts it; growth then stops
-  EXPECT_NEAR(rc.integral().z(), 0.4, 1e-12);   // yaw not saturated
+  EXPECT_NEAR(rc.integral().z(), 0.4, 1e-12);  // yaw not saturated
   // shrinking is still allowed
   rc.update(Vec3(-1.0, 0, 0), Vec3::Zero(), 0.004, true);
   EXPECT_NEAR(rc.integral().x(), 0.0, 1e-12);

@@ -36,8 +36,7 @@ class TestGcs {
   // a frame of a message outside the typed set (e.g. MISSION_SET_CURRENT, id 41)
   mavlink::Frame raw_frame(std::uint32_t msgid, std::uint8_t crc_extra, const std::vector<std::uint8_t>& payload) {
     const mavlink::RawMessageSpec spec{msgid, crc_extra, static_cast<std::uint8_t>(payload.size())};
-    const mavlink::Frame packed =
-        mavlink::encode_frame(spec, payload.data(), payload.size(), sysid_, compid_, seq_++);
+    const mavlink::Frame packed = mavlink::encode_frame(spec, payload.data(), payload.size(), sysid_, compid_, seq_++);
     mavlink::Frame out;
     parser_.feed(packed.data(), packed.size(), [&](const mavlink::Frame& f) { out = f; });
     return out;

@@ -122,9 +122,9 @@ TEST(TelemetryBuilders, AutopilotVersionAnnouncesTheProtocols) {
   VehicleIdentity id;
   id.sysid = 3;
   const AutopilotVersion v = make_autopilot_version(id);
-  for (std::uint64_t cap : {MAV_PROTOCOL_CAPABILITY_MISSION_INT, MAV_PROTOCOL_CAPABILITY_COMMAND_INT,
-                            MAV_PROTOCOL_CAPABILITY_MAVLINK2, MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED,
-                            MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT}) {
+  for (std::uint64_t cap :
+       {MAV_PROTOCOL_CAPABILITY_MISSION_INT, MAV_PROTOCOL_CAPABILITY_COMMAND_INT, MAV_PROTOCOL_CAPABILITY_MAVLINK2,
+        MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED, MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT}) {
     EXPECT_TRUE(v.capabilities & cap) << cap;
   }
   EXPECT_FALSE(v.capabilities & MAV_PROTOCOL_CAPABILITY_MISSION_FENCE);

@@ -45,8 +45,7 @@ TEST(TimingProbe, RowsAreWrittenWhenFullAndAtTheEnd) {
     EXPECT_EQ(probe.buffered(), 2u);
     probe.record(9000, 9300, 9310);  // fills the buffer: written out
     EXPECT_EQ(probe.buffered(), 0u);
-    EXPECT_EQ(read_all(path),
-              "k,t_sns_ns,t_c_ns,t_cs_ns\n0,1000,1500,1600\n1,5000,5400,5450\n2,9000,9300,9310\n");
+    EXPECT_EQ(read_all(path), "k,t_sns_ns,t_c_ns,t_cs_ns\n0,1000,1500,1600\n1,5000,5400,5450\n2,9000,9300,9310\n");
     probe.record(13000, 13250, 1700000000123456789);
     EXPECT_EQ(probe.cycles(), 4u);
   }

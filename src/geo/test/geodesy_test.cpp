@@ -51,7 +51,7 @@ TEST(Geodesy, OneKilometreNorthAndEastGiveTheCurvatureRadii) {
   const double lat0 = 47.397742;
   const Geodesy g({lat0, 8.545594, 488.0});
   const double s = std::sin(lat0 * kDegToRad);
-  const double n_radius = kA / std::sqrt(1.0 - kE2 * s * s);          // prime vertical
+  const double n_radius = kA / std::sqrt(1.0 - kE2 * s * s);  // prime vertical
   const double m_radius = kA * (1.0 - kE2) / std::pow(1.0 - kE2 * s * s, 1.5);  // meridian
   const GeodeticPosition north = g.geodetic_from_ned(Vec3(1000.0, 0.0, 0.0));
   EXPECT_NEAR((north.lat_deg - lat0) * kDegToRad, 1000.0 / (m_radius + 488.0), 1e-9);

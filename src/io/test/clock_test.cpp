@@ -11,8 +11,7 @@ TEST(Clock, IsMonotonicAndAgreesWithSteadyClock) {
   // on Linux steady_clock is CLOCK_MONOTONIC: a reading taken between two of ours lies between them
   const TimeNs before = monotonic_now_ns();
   const TimeNs steady =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-          .count();
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   const TimeNs after = monotonic_now_ns();
   EXPECT_LE(before, steady);
   EXPECT_LE(steady, after);

@@ -112,9 +112,8 @@ TEST(Endpoint, DeadPeerFillsOnlyItsOwnQueue) {
     }
     const std::uint8_t ping[8] = {1, 2, 3, 4, 5, 6, 7, 8};
     ASSERT_TRUE(udp_client.send(ping, sizeof ping));
-    ASSERT_TRUE(run_until(reactor, [&] {
-      return live_reader.sequences.size() == seq && udp_echoes == round + 1;
-    })) << "live endpoints stalled in round " << round;
+    ASSERT_TRUE(run_until(reactor, [&] { return live_reader.sequences.size() == seq && udp_echoes == round + 1; }))
+        << "live endpoints stalled in round " << round;
   }
 
   std::vector<std::uint32_t> all(seq);

@@ -94,8 +94,8 @@ TEST(Serial, DataBothWays) {
 TEST(Serial, StandardRatesUpTo3MbitAreAccepted) {
   Reactor reactor;
   Pty pty;
-  for (std::uint32_t baud : {9600u, 57600u, 115200u, 230400u, 460800u, 500000u, 921600u, 1000000u, 1500000u,
-                             2000000u, 3000000u}) {
+  for (std::uint32_t baud :
+       {9600u, 57600u, 115200u, 230400u, 460800u, 500000u, 921600u, 1000000u, 1500000u, 2000000u, 3000000u}) {
     EXPECT_TRUE(SerialEndpoint::is_supported_baud(baud)) << baud;
     SerialEndpoint serial(reactor, "fc", pty.path, baud);
     EXPECT_EQ(serial.baud(), baud);
@@ -113,8 +113,7 @@ TEST(Serial, BadBaudIsRefusedByName) {
     FAIL() << "no exception";
   } catch (const IoError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("endpoint 'fc' (serial " + pty.path + " 12345): unsupported baud rate 12345"),
-              std::string::npos)
+    EXPECT_NE(msg.find("endpoint 'fc' (serial " + pty.path + " 12345): unsupported baud rate 12345"), std::string::npos)
         << msg;
     EXPECT_NE(msg.find("921600"), std::string::npos) << msg;  // lists what is supported
   }
@@ -126,7 +125,8 @@ TEST(Serial, MissingDeviceNamesIt) {
     SerialEndpoint serial(reactor, "fc", "/dev/hilsim-no-such-tty", 115200);
     FAIL() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "endpoint 'fc' (serial /dev/hilsim-no-such-tty 115200): No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              "endpoint 'fc' (serial /dev/hilsim-no-such-tty 115200): No such file or directory");
   }
 }
 
@@ -146,7 +146,8 @@ TEST(Serial, HangUpReportsDownAndTheDeviceIsReopened) {
   std::vector<LinkEvent> events;
   serial.set_link_handler([&](Endpoint&, LinkEvent e) { events.push_back(e); });
   std::string in;
-  serial.set_receiver([&](Endpoint&, const std::uint8_t* d, std::size_t n) { in.append(reinterpret_cast<const char*>(d), n); });
+  serial.set_receiver(
+      [&](Endpoint&, const std::uint8_t* d, std::size_t n) { in.append(reinterpret_cast<const char*>(d), n); });
 
   // the board goes away, and its device with it
   unlink(link.c_str());

@@ -38,7 +38,8 @@ struct ServerLog {
 struct Text {
   std::string text;
   Endpoint::Receiver receiver() {
-    return [this](Endpoint&, const std::uint8_t* d, std::size_t n) { text.append(reinterpret_cast<const char*>(d), n); };
+    return
+        [this](Endpoint&, const std::uint8_t* d, std::size_t n) { text.append(reinterpret_cast<const char*>(d), n); };
   }
 };
 
@@ -58,8 +59,9 @@ TEST(Tcp, ServerWithTwoClientsDataBothWays) {
 
   ASSERT_TRUE(a.send(bytes("hello from a"), 12));
   ASSERT_TRUE(b.send(bytes("hello from b"), 12));
-  ASSERT_TRUE(run_until(reactor, [&] { return log.data.size() == 2 && log.data.begin()->second.size() == 12 &&
-                                              log.data.rbegin()->second.size() == 12; }));
+  ASSERT_TRUE(run_until(reactor, [&] {
+    return log.data.size() == 2 && log.data.begin()->second.size() == 12 && log.data.rbegin()->second.size() == 12;
+  }));
   // each connection answers its own client only
   for (auto& [conn, text] : log.data) {
     const std::string reply = "re: " + text;
@@ -182,8 +184,8 @@ TEST(Tcp, ListenConflictNamesEndpointAddressAndError) {
     TcpServerEndpoint second(reactor, "second", "127.0.0.1", first.local_port());
     FAIL() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "endpoint 'second' (tcp-server 127.0.0.1:" + port + "): bind: " +
-                                         std::strerror(EADDRINUSE));
+    EXPECT_EQ(std::string(e.what()),
+              "endpoint 'second' (tcp-server 127.0.0.1:" + port + "): bind: " + std::strerror(EADDRINUSE));
   }
   EXPECT_THROW(TcpClientEndpoint(reactor, "c", "127.0.0.1", 0), IoError);
   EXPECT_THROW(TcpClientEndpoint(reactor, "c", "no such host", 1), IoError);

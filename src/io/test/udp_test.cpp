@@ -153,8 +153,8 @@ TEST(Udp, BindConflictNamesEndpointAddressAndError) {
     UdpServerEndpoint second(reactor, "second", "127.0.0.1", first.local_port());
     FAIL() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "endpoint 'second' (udp-server 127.0.0.1:" + port + "): bind: " +
-                                         std::strerror(EADDRINUSE));
+    EXPECT_EQ(std::string(e.what()),
+              "endpoint 'second' (udp-server 127.0.0.1:" + port + "): bind: " + std::strerror(EADDRINUSE));
   }
   EXPECT_THROW(UdpClientEndpoint(reactor, "c", "127.0.0.1", 0), IoError);
 }

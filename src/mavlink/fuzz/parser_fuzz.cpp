@@ -41,7 +41,8 @@ void check_frame(const Frame& f) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // a fresh verifier per input keeps runs deterministic
-  SignatureVerifier verifier({SigningKey{secret_from_passphrase("fuzz"), 1}}, SignatureVerifier::Config{.max_streams = 16});
+  SignatureVerifier verifier({SigningKey{secret_from_passphrase("fuzz"), 1}},
+                             SignatureVerifier::Config{.max_streams = 16});
   Parser parser;
   if (size > 0 && (data[0] & 1)) parser.set_signature_verifier(&verifier);
   std::uint64_t delivered = 0;

@@ -38,6 +38,5 @@ TEST(Crc, HeartbeatTestVector) {
   EXPECT_EQ(frame_crc(after_stx, sizeof(after_stx), 50), 0x2D08);
 }
 
-
 }  // namespace
 }  // namespace hilsim::mavlink

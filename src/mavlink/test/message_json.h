@@ -74,11 +74,16 @@ T random_scalar(Rng& rng) {
   if constexpr (std::is_floating_point_v<T>) {
     using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
     switch (r % 16) {
-      case 0: return std::numeric_limits<T>::quiet_NaN();
-      case 1: return -std::numeric_limits<T>::infinity();
-      case 2: return static_cast<T>(-0.0);
-      case 3: return std::numeric_limits<T>::denorm_min();
-      case 4: return static_cast<T>(rng.uniform(-10.0, 10.0));
+      case 0:
+        return std::numeric_limits<T>::quiet_NaN();
+      case 1:
+        return -std::numeric_limits<T>::infinity();
+      case 2:
+        return static_cast<T>(-0.0);
+      case 3:
+        return std::numeric_limits<T>::denorm_min();
+      case 4:
+        return static_cast<T>(rng.uniform(-10.0, 10.0));
       default: {
         T v = std::bit_cast<T>(static_cast<U>(rng.next_u64()));
         return std::isnan(v) ? static_cast<T>(1.5) : v;
@@ -134,7 +139,8 @@ inline bool is_nan_hex(const std::string& s) {
 }
 
 // "" when equal (NaNs of any payload compare equal), else what differs
-inline std::string json_diff(const nlohmann::json& expected, const nlohmann::json& actual, const std::string& path = "") {
+inline std::string json_diff(const nlohmann::json& expected, const nlohmann::json& actual,
+                             const std::string& path = "") {
   if (expected.is_object()) {
     if (!actual.is_object()) return path + ": expected an object, got " + actual.dump();
     for (auto it = expected.begin(); it != expected.end(); ++it) {

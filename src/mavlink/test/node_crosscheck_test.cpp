@@ -109,9 +109,8 @@ TEST(NodeCrosscheck, NodeEncodesHilsimDecodes) {
     }
     v1_count += f.version == 1;
     zero_len += f.payload_len == 0;
-    const bool typed = visit_message(f, [&](const auto& msg) {
-      EXPECT_EQ(json_diff(c.at("fields"), fields_json(msg)), "") << what;
-    });
+    const bool typed =
+        visit_message(f, [&](const auto& msg) { EXPECT_EQ(json_diff(c.at("fields"), fields_json(msg)), "") << what; });
     EXPECT_TRUE(typed) << what;
     ++checked;
   }
@@ -155,7 +154,8 @@ TEST(NodeCrosscheck, HilsimEncodesNodeDecodes) {
         const auto sysid = static_cast<std::uint8_t>(1 + rng.next_u64() % 255);
         const auto compid = static_cast<std::uint8_t>(1 + rng.next_u64() % 255);
         ++seq;
-        const Frame f = sign ? pack(msg, sysid, compid, seq, 2, signer, sign_ts++) : pack(msg, sysid, compid, seq, version);
+        const Frame f =
+            sign ? pack(msg, sysid, compid, seq, 2, signer, sign_ts++) : pack(msg, sysid, compid, seq, version);
         std::string h = to_hex(f.raw.data(), f.raw_len);
         h.erase(std::remove(h.begin(), h.end(), ' '), h.end());
         stream_hex += h;

@@ -35,14 +35,13 @@ std::vector<std::vector<std::uint8_t>> valid_frames(Rng& rng) {
 // every delivered frame is self-consistent
 void check_frame(const Frame& f) {
   ASSERT_TRUE(f.version == 1 || f.version == 2);
-  const std::size_t expected_len =
-      f.header_len() + f.payload_len + kChecksumLen + (f.is_signed() ? kSignatureLen : 0);
+  const std::size_t expected_len = f.header_len() + f.payload_len + kChecksumLen + (f.is_signed() ? kSignatureLen : 0);
   ASSERT_EQ(f.raw_len, expected_len);
   ASSERT_EQ(f.raw[0], f.version == 2 ? kStxV2 : kStxV1);
   ASSERT_EQ(f.crc_checked, message_info(f.msgid) != nullptr);
   if (f.crc_checked) {
-    const std::uint16_t crc = frame_crc(f.raw.data() + 1, f.header_len() - 1 + f.payload_len,
-                                        message_info(f.msgid)->crc_extra);
+    const std::uint16_t crc =
+        frame_crc(f.raw.data() + 1, f.header_len() - 1 + f.payload_len, message_info(f.msgid)->crc_extra);
     ASSERT_EQ(crc, f.checksum());
   }
   if (f.version == 2) {
@@ -80,7 +79,8 @@ TEST(ParserRobustness, MillionRandomAndMutatedBuffers) {
       case 1: {  // bit and byte flips
         buf = a;
         const int flips = 1 + static_cast<int>(rng.next_u64() % 3);
-        for (int k = 0; k < flips; ++k) buf[rng.next_u64() % buf.size()] ^= static_cast<std::uint8_t>(1 + rng.next_u64() % 255);
+        for (int k = 0; k < flips; ++k)
+          buf[rng.next_u64() % buf.size()] ^= static_cast<std::uint8_t>(1 + rng.next_u64() % 255);
         break;
       }
       case 2:  // truncation

@@ -210,8 +210,8 @@ TEST(Parser, VerifiesSignaturesWhenAVerifierIsAttached) {
   tampered.back() ^= 0x01;
   auto bytes = from_hex(kSignedHeartbeat);
   append(bytes, tampered);
-  append(bytes, from_hex(kHeartbeatV2));       // unsigned: rejected, signing required
-  append(bytes, from_hex(kSignedHeartbeat));   // replay of the first
+  append(bytes, from_hex(kHeartbeatV2));  // unsigned: rejected, signing required
+  append(bytes, from_hex(kSignedHeartbeat));  // replay of the first
   const auto frames = parse_all(p, bytes);
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_TRUE(frames[0].is_signed());

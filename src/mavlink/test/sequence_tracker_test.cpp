@@ -10,7 +10,7 @@ TEST(SequenceTracker, CountsGapsAcrossWrap) {
   EXPECT_EQ(t.observe(1, 1, 250), 0u);  // first frame: nothing known lost
   EXPECT_EQ(t.observe(1, 1, 251), 0u);
   EXPECT_EQ(t.observe(1, 1, 254), 2u);  // 252, 253 lost
-  EXPECT_EQ(t.observe(1, 1, 1), 2u);    // 255, 0 lost across the wrap
+  EXPECT_EQ(t.observe(1, 1, 1), 2u);  // 255, 0 lost across the wrap
   EXPECT_EQ(t.observe(1, 1, 2), 0u);
   const SequenceStats s = t.stats(1, 1);
   EXPECT_EQ(s.received, 5u);

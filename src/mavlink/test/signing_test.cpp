@@ -26,7 +26,9 @@ Heartbeat vector_heartbeat() {
   return hb;
 }
 
-SigningKey key_of(const char* passphrase, std::uint8_t link_id) { return {secret_from_passphrase(passphrase), link_id}; }
+SigningKey key_of(const char* passphrase, std::uint8_t link_id) {
+  return {secret_from_passphrase(passphrase), link_id};
+}
 
 TEST(Signing, PassphraseSecretIsSha256) {
   // SHA-256("secret"), as Mission Planner and node-mavlink derive keys
@@ -95,7 +97,7 @@ TEST(SignatureVerifier, ReplayProtectionPerStream) {
   SignatureVerifier v({k});
   EXPECT_EQ(v.check(signed_frame(k, 1000)), SignatureVerdict::kAccepted);
   EXPECT_EQ(v.check(signed_frame(k, 1000)), SignatureVerdict::kReplayed);  // same timestamp
-  EXPECT_EQ(v.check(signed_frame(k, 999)), SignatureVerdict::kReplayed);   // older
+  EXPECT_EQ(v.check(signed_frame(k, 999)), SignatureVerdict::kReplayed);  // older
   EXPECT_EQ(v.check(signed_frame(k, 1001)), SignatureVerdict::kAccepted);
   // another sender on the same link is another stream
   EXPECT_EQ(v.check(signed_frame(k, 500, 2, 1)), SignatureVerdict::kAccepted);

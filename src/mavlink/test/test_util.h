@@ -15,11 +15,16 @@ inline std::vector<std::uint8_t> from_hex(std::string_view text) {
   int nibble = -1;
   for (char c : text) {
     int v = -1;
-    if (c >= '0' && c <= '9') v = c - '0';
-    else if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
-    else if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
-    else if (c == ' ' || c == '\n' || c == ':') continue;
-    else throw std::invalid_argument(std::string("from_hex: bad character '") + c + "'");
+    if (c >= '0' && c <= '9')
+      v = c - '0';
+    else if (c >= 'a' && c <= 'f')
+      v = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F')
+      v = c - 'A' + 10;
+    else if (c == ' ' || c == '\n' || c == ':')
+      continue;
+    else
+      throw std::invalid_argument(std::string("from_hex: bad character '") + c + "'");
     if (nibble < 0) {
       nibble = v;
     } else {

@@ -137,7 +137,8 @@ TEST(EndpointHub, ThreeVehiclesGroundStationAndCompanionOverUdpTcpAndSerial) {
   send(ap1, heartbeat(1, 1));
   send(gs, heartbeat(255, 190));
   send(cc, heartbeat(1, 191));
-  ASSERT_TRUE(run_until(reactor, [&] { return v1.peer_count() == 1 && gcs.peer_count() == 1 && comp.peer_count() == 1; }));
+  ASSERT_TRUE(
+      run_until(reactor, [&] { return v1.peer_count() == 1 && gcs.peer_count() == 1 && comp.peer_count() == 1; }));
   for (Inbox* in : {&in1, &in2, &in3, &in_gcs, &in_comp}) {
     in->got.clear();
     in->total = 0;
@@ -149,17 +150,19 @@ TEST(EndpointHub, ThreeVehiclesGroundStationAndCompanionOverUdpTcpAndSerial) {
   send(gs, heartbeat(255, 190));
   send(cc, heartbeat(1, 191));
   // each heartbeat is broadcast to the four other links
-  ASSERT_TRUE(run_until(reactor, [&] { return in_gcs.total == 4 && in1.total == 4 && in2.total == 4 && in3.total == 4 && in_comp.total == 4; }));
+  ASSERT_TRUE(run_until(reactor, [&] {
+    return in_gcs.total == 4 && in1.total == 4 && in2.total == 4 && in3.total == 4 && in_comp.total == 4;
+  }));
   for (int s : {1, 2, 3}) EXPECT_EQ(in_gcs.count(0, s), s == 1 ? 2 : 1) << "gcs heard system " << s;
   EXPECT_EQ(in1.count(0, 255), 1);
   EXPECT_EQ(in3.count(0, 255), 1);
   EXPECT_EQ(in2.count(0, 1), 2);  // autopilot 1 and the companion (also system 1)
 
   // targeted traffic reaches its target only
-  send(gs, command_long(255, 190, 2, 1));          // GCS -> vehicle 2
-  send(cc, set_position_target(1, 191, 1, 1));     // companion -> vehicle 1
-  send(gs, command_long(255, 190, 3, 1));          // GCS -> vehicle 3 (serial)
-  send(gs, command_long(255, 190, 9, 1));          // nobody: dropped
+  send(gs, command_long(255, 190, 2, 1));  // GCS -> vehicle 2
+  send(cc, set_position_target(1, 191, 1, 1));  // companion -> vehicle 1
+  send(gs, command_long(255, 190, 3, 1));  // GCS -> vehicle 3 (serial)
+  send(gs, command_long(255, 190, 9, 1));  // nobody: dropped
   ASSERT_TRUE(run_until(reactor, [&] { return in2.total == 5 && in1.total == 5 && in3.total == 5; }));
   EXPECT_EQ(in2.count(76, 255), 1);
   EXPECT_EQ(in1.count(84, 1), 1);
@@ -218,7 +221,9 @@ TEST(EndpointHub, DeadTcpPeerDoesNotDelayOthers) {
     ASSERT_TRUE(ap.send(f.data(), f.size()));
     if (i % 20 == 19) reactor.run_once(0);
   }
-  ASSERT_TRUE(run_until(reactor, [&] { return in_gcs.total == kFrames; }, 5000)) << in_gcs.total;
+  ASSERT_TRUE(run_until(
+      reactor, [&] { return in_gcs.total == kFrames; }, 5000))
+      << in_gcs.total;
   EXPECT_GT(tcp.stats().tx_dropped_full, 0u);
   EXPECT_EQ(in_gcs.parser.counters().crc_errors, 0u);
   close(dead);

@@ -82,8 +82,9 @@ TEST(ArduPilotJson, ReplyIsCompactJsonWithTheDocumentedKeys) {
   const std::string line(buf, n);
   EXPECT_EQ(line.back(), '\n');
   EXPECT_EQ(line.find(": "), std::string::npos);  // ArduPilot's key scan needs no space after ':'
-  for (const char* key : {"\"timestamp\":1.5", "\"gyro\":[", "\"accel_body\":[0,0,-9.80665]", "\"position\":[1.000000,2.000000,-3.000000]",
-                          "\"quaternion\":[1,0,0,0]", "\"velocity\":[", "\"rng_1\":3.0000"})
+  for (const char* key :
+       {"\"timestamp\":1.5", "\"gyro\":[", "\"accel_body\":[0,0,-9.80665]",
+        "\"position\":[1.000000,2.000000,-3.000000]", "\"quaternion\":[1,0,0,0]", "\"velocity\":[", "\"rng_1\":3.0000"})
     EXPECT_NE(line.find(key), std::string::npos) << key << " in " << line;
   EXPECT_EQ(ArduPilotJsonLink::format_state(s, buf, 20), 0u);  // too small: nothing half-written is sent
 }

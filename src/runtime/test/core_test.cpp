@@ -27,8 +27,8 @@ using testing::Px4DoubleOptions;
 int base_port() { return testing::port_base(); }
 
 std::string fleet_yaml(int vehicles, double duration_s, int port, const std::string& extra = "") {
-  return "scenario:\n  name: test\n  duration_s: " + std::to_string(duration_s) +
-         "\n  realtime: false\n  seed: 3\n" + extra +
+  return "scenario:\n  name: test\n  duration_s: " + std::to_string(duration_s) + "\n  realtime: false\n  seed: 3\n" +
+         extra +
          "ground_stations: []\n"
          "vehicles:\n  - name: v\n    model: x500\n    count: " +
          std::to_string(vehicles) + "\n    companion: none\n    link: {kind: px4-sitl, port: " + std::to_string(port) +
@@ -82,7 +82,7 @@ TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
   EXPECT_EQ(s.stats().stalls, 0u);
   EXPECT_EQ(px4.time_errors(), 0u);
   EXPECT_EQ(px4.crc_errors(), 0u);
-  EXPECT_GT(px4.gps(), 70u);            // 10 Hz GPS
+  EXPECT_GT(px4.gps(), 70u);  // 10 Hz GPS
   EXPECT_GE(px4.ground_truth(), 990u);  // asked for every 5000 us -> every other exchange
   // the double's altitude hold flew it to ~5 m
   EXPECT_NEAR(-s.vehicle().truth().state.p_ned_m.z(), 5.0, 0.7);
@@ -119,8 +119,8 @@ TEST(FrameworkCore, SecondAutopilotOnTheSamePortIsRefused) {
   const int err = errno;
   ::close(intruder);
   // closed: an orderly end of stream, or a reset (the core closed it with our frame unread)
-  EXPECT_TRUE(n == 0 || (n < 0 && err == ECONNRESET)) << "the second client was not closed: recv " << n << ", "
-                                                      << std::strerror(err);
+  EXPECT_TRUE(n == 0 || (n < 0 && err == ECONNRESET))
+      << "the second client was not closed: recv " << n << ", " << std::strerror(err);
   ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60));
   r.core->stop();
   for (auto& d : r.doubles) d->stop();
@@ -140,14 +140,13 @@ TEST(FrameworkCore, LockstepIsDeterministic) {
     r.core->stop();
     for (auto& d : r.doubles) d->stop();
     const auto& st = r.core->sessions()[0]->vehicle().truth().state;
-    return std::vector<double>{st.p_ned_m.x(), st.p_ned_m.y(), st.p_ned_m.z(), st.v_ned_m_s.z(),
-                               st.q_ned_body.w(), st.q_ned_body.x()};
+    return std::vector<double>{st.p_ned_m.x(),   st.p_ned_m.y(),    st.p_ned_m.z(),
+                               st.v_ned_m_s.z(), st.q_ned_body.w(), st.q_ned_body.x()};
   };
   const int port = base_port() + 2;
   const auto a = run(port), b = run(port + 1);
   ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0)
-      << "z " << a[2] << " vs " << b[2];
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << "z " << a[2] << " vs " << b[2];
 }
 
 TEST(FrameworkCore, StalledAutopilotTimesOutAndRecovers) {

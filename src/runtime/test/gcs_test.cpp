@@ -42,8 +42,9 @@ std::string fleet_yaml(int sim_port, double duration_s, const std::string& groun
          ground_stations + "]\nendpoints: [" + endpoints +
          "]\n"
          "vehicles:\n  - name: v\n    model: x500\n    count: " +
-         std::to_string(kVehicles) + "\n    companion: none\n    link: {kind: px4-sitl, route_mavlink: " +
-         (route ? "true" : "false") + ", port: " + std::to_string(sim_port) + "}\n";
+         std::to_string(kVehicles) +
+         "\n    companion: none\n    link: {kind: px4-sitl, route_mavlink: " + (route ? "true" : "false") +
+         ", port: " + std::to_string(sim_port) + "}\n";
 }
 
 std::vector<Px4DoubleOptions> px4_fleet(int sim_port) {
@@ -85,8 +86,7 @@ TEST(GroundStation, NodeMavlinkHearsFifteenPx4Heartbeats) {
   const int sim_port = port_base();
   const int gcs_port = port_base() + 16;
   // listen first (the core's UDP ground-station link is a client to it)
-  const std::string cmd =
-      "cd '" + dir + "' && exec node gcs_listen.js " + std::to_string(gcs_port) + " 5 2>&1";
+  const std::string cmd = "cd '" + dir + "' && exec node gcs_listen.js " + std::to_string(gcs_port) + " 5 2>&1";
   std::FILE* gcs = popen(cmd.c_str(), "r");
   ASSERT_NE(gcs, nullptr) << "cannot run " << cmd;
   char line[65536];
@@ -97,9 +97,8 @@ TEST(GroundStation, NodeMavlinkHearsFifteenPx4Heartbeats) {
 
   RunOptions opts;
   opts.quiet = true;
-  FrameworkCore core(parse_scenario(fleet_yaml(sim_port, 3.0, "udp:127.0.0.1:" + std::to_string(gcs_port), ""),
-                                    "gcs.yaml"),
-                     opts);
+  FrameworkCore core(
+      parse_scenario(fleet_yaml(sim_port, 3.0, "udp:127.0.0.1:" + std::to_string(gcs_port), ""), "gcs.yaml"), opts);
   Px4DoubleFleet px4(px4_fleet(sim_port));
   core.start();
   px4.start();
@@ -219,7 +218,7 @@ mavlink::Frame gcs_command(std::uint8_t target_system, std::uint8_t seq) {
   c.target_system = target_system;
   c.target_component = target_system == 0 ? 0 : 1;
   c.command = 512;  // MAV_CMD_REQUEST_MESSAGE
-  c.param1 = 148;   // AUTOPILOT_VERSION
+  c.param1 = 148;  // AUTOPILOT_VERSION
   return mavlink::pack(c, 255, 190, seq);
 }
 

@@ -90,7 +90,8 @@ TEST(HilPublisher, GroundTruthAndDistance) {
   const geo::Geodesy geo({47.0, 8.0, 500.0});
   HilPublisher pub(1);
   mavlink::HilStateQuaternion q;
-  ASSERT_TRUE(mavlink::unpack(pub.hil_state_quaternion(t, geo, Vec3(0, 0, -kStandardGravity), Vec3::Zero(), 1.225, 9), q));
+  ASSERT_TRUE(
+      mavlink::unpack(pub.hil_state_quaternion(t, geo, Vec3(0, 0, -kStandardGravity), Vec3::Zero(), 1.225, 9), q));
   EXPECT_FLOAT_EQ(q.attitude_quaternion[0], 1.0f);
   EXPECT_NEAR(q.alt, 505000, 2);
   EXPECT_GT(q.lat, 470000000);

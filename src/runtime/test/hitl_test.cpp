@@ -53,8 +53,8 @@ struct Pty {
 
 struct BoardOptions {
   std::uint8_t sysid = 1;
-  float throttle = 0;            // all four motors
-  bool stream = true;            // false: one HIL_ACTUATOR_CONTROLS at start, then silence
+  float throttle = 0;  // all four motors
+  bool stream = true;  // false: one HIL_ACTUATOR_CONTROLS at start, then silence
   double actuator_rate_hz = 200;
   std::uint64_t unplug_at_us = 0;  // close the port at this HIL_SENSOR time (0: never)
 };
@@ -65,7 +65,9 @@ class FakeBoard {
  public:
   FakeBoard(int fd, BoardOptions options) : fd_(fd), options_(options) {}
   ~FakeBoard() { stop(); }
-  void start() { thread_ = std::thread([this] { run(); }); }
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
   void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
@@ -132,9 +134,12 @@ class FakeBoard {
       }
       return;
     }
-    if (f.msgid == mavlink::HilStateQuaternion::kId) ++ground_truth;
-    else if (f.msgid == mavlink::HilGps::kId) ++gps;
-    else ++other;
+    if (f.msgid == mavlink::HilStateQuaternion::kId)
+      ++ground_truth;
+    else if (f.msgid == mavlink::HilGps::kId)
+      ++gps;
+    else
+      ++other;
   }
   void run() {
     const TimeNs t0 = io::monotonic_now_ns();

@@ -108,7 +108,9 @@ void Px4Autopilot::on_frame(const mavlink::Frame& f, const Sender& send) {
 Px4Double::Px4Double(Px4DoubleOptions options) : autopilot_(std::move(options)) {}
 Px4Double::~Px4Double() { stop(); }
 
-void Px4Double::start() { thread_ = std::thread([this] { run(); }); }
+void Px4Double::start() {
+  thread_ = std::thread([this] { run(); });
+}
 
 void Px4Double::stop() {
   stop_ = true;
@@ -147,7 +149,9 @@ Px4DoubleFleet::Px4DoubleFleet(const std::vector<Px4DoubleOptions>& options) {
 
 Px4DoubleFleet::~Px4DoubleFleet() { stop(); }
 
-void Px4DoubleFleet::start() { thread_ = std::thread([this] { run(); }); }
+void Px4DoubleFleet::start() {
+  thread_ = std::thread([this] { run(); });
+}
 
 void Px4DoubleFleet::stop() {
   stop_ = true;
@@ -171,7 +175,8 @@ void Px4DoubleFleet::run() {
       }
       ++connected_;
       const int fd = fds[i];
-      autopilots_[i]->on_connect([fd](const mavlink::Frame& f) { (void)!::send(fd, f.data(), f.size(), MSG_NOSIGNAL); });
+      autopilots_[i]->on_connect(
+          [fd](const mavlink::Frame& f) { (void)!::send(fd, f.data(), f.size(), MSG_NOSIGNAL); });
     }
     polled.clear();
     which.clear();

@@ -32,10 +32,10 @@ struct Px4DoubleOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 4560;
   std::uint8_t sysid = 1;
-  int warmup_sensors = 36;        // PX4 answers after ~36 HIL_SENSORs
-  double target_alt_m = 5.0;      // above the start (pressure altitude)
-  double hover_throttle = 0.73;   // x500 in hilsim's thrust model (m g = 4 kF w^2)
-  bool send_via_link = true;      // heartbeats on the simulator link
+  int warmup_sensors = 36;  // PX4 answers after ~36 HIL_SENSORs
+  double target_alt_m = 5.0;  // above the start (pressure altitude)
+  double hover_throttle = 0.73;  // x500 in hilsim's thrust model (m g = 4 kF w^2)
+  bool send_via_link = true;  // heartbeats on the simulator link
 };
 
 // The PX4 protocol of one connection: frames in, answers out (no sockets).

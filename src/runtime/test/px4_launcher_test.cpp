@@ -25,12 +25,13 @@ class FakePx4Build : public ::testing::Test {
     fs::create_directories(root_ / "build" / "bin");
     fs::create_directories(root_ / "build" / "etc");
     const fs::path px4 = root_ / "build" / "bin" / "px4";
-    std::ofstream(px4) << "#!/bin/sh\n"
-                          "echo \"args $*\"\necho \"cwd $(pwd)\"\n"
-                          "echo \"autostart $PX4_SYS_AUTOSTART model $PX4_SIM_MODEL fac ${PX4_PARAM_THR_MDL_FAC:-none}\"\n"
-                          "[ -L etc ] && echo etc-linked\n"
-                          "trap 'echo terminated; exit 0' TERM\n"
-                          "while true; do sleep 0.05; done\n";
+    std::ofstream(px4)
+        << "#!/bin/sh\n"
+           "echo \"args $*\"\necho \"cwd $(pwd)\"\n"
+           "echo \"autostart $PX4_SYS_AUTOSTART model $PX4_SIM_MODEL fac ${PX4_PARAM_THR_MDL_FAC:-none}\"\n"
+           "[ -L etc ] && echo etc-linked\n"
+           "trap 'echo terminated; exit 0' TERM\n"
+           "while true; do sleep 0.05; done\n";
     fs::permissions(px4, fs::perms::owner_all);
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -44,8 +45,8 @@ class FakePx4Build : public ::testing::Test {
 };
 
 Scenario fleet_of(int n, const std::string& model) {
-  return parse_scenario("scenario: {name: t}\nvehicles:\n  - {name: uav, model: " + model + ", count: " +
-                            std::to_string(n) + ", companion: none, link: {kind: px4-sitl}}\n",
+  return parse_scenario("scenario: {name: t}\nvehicles:\n  - {name: uav, model: " + model +
+                            ", count: " + std::to_string(n) + ", companion: none, link: {kind: px4-sitl}}\n",
                         "fleet.yaml");
 }
 

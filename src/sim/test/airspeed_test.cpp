@@ -19,14 +19,15 @@ AirspeedConfig noiseless() {
 TEST(Airspeed, DynamicPressureAlongBodyX) {
   AirspeedSensor s(noiseless(), 250.0, 1);
   // 20 m/s forward in still air at sea-level density: 1/2 1.225 400 = 245 Pa
-  EXPECT_NEAR(s.measure(0, Quat::Identity(), Vec3(20, 0, 0), Vec3::Zero(), 1.225, 288.15).diff_pressure_hpa, 2.45, 1e-12);
+  EXPECT_NEAR(s.measure(0, Quat::Identity(), Vec3(20, 0, 0), Vec3::Zero(), 1.225, 288.15).diff_pressure_hpa, 2.45,
+              1e-12);
   // 15 m/s into a 5 m/s headwind is the same airspeed
   EXPECT_NEAR(s.measure(0, Quat::Identity(), Vec3(15, 0, 0), Vec3(-5, 0, 0), 1.225, 288.15).diff_pressure_hpa, 2.45,
               1e-12);
   // facing east while moving north: no flow into the pitot
-  EXPECT_NEAR(s.measure(0, quat_from_euler({0, 0, kPi / 2}), Vec3(20, 0, 0), Vec3::Zero(), 1.225, 288.15)
-                  .diff_pressure_hpa,
-              0.0, 1e-12);
+  EXPECT_NEAR(
+      s.measure(0, quat_from_euler({0, 0, kPi / 2}), Vec3(20, 0, 0), Vec3::Zero(), 1.225, 288.15).diff_pressure_hpa,
+      0.0, 1e-12);
   // flying backwards reads negative
   EXPECT_LT(s.measure(0, Quat::Identity(), Vec3(-10, 0, 0), Vec3::Zero(), 1.225, 288.15).diff_pressure_hpa, 0.0);
   EXPECT_NEAR(s.sample().temperature_c, 15.0, 1e-12);

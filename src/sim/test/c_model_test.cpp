@@ -110,8 +110,10 @@ TEST(CModel, FliesLikeTheBuiltInMultirotorWithTheSameParameters) {
     // spin up and hover, a short yaw pulse, then a roll doublet: right, left, level
     const double yaw = t >= 0.5 && t < 0.8 ? 0.01 : 0.0;
     double roll = 0.0;
-    if (t >= 1.5 && t < 1.8) roll = 0.01;
-    else if (t >= 1.8 && t < 2.1) roll = -0.01;
+    if (t >= 1.5 && t < 1.8)
+      roll = 0.01;
+    else if (t >= 1.8 && t < 2.1)
+      roll = -0.01;
     ActuatorInput in;
     in.armed = true;
     // roll right: left motors (M2 rear-left, M3 front-left) up, right motors down

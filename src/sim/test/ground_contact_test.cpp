@@ -89,8 +89,8 @@ TEST(ContactReaction, ImpulseBecomesForceAlongNormal) {
   RigidBodyState x;
   x.p_ned_m = Vec3(0, 0, -5);
   ContactReport c;
-  c.normal_ned = Vec3(-2, 0, 0);            // wall in front (north), pushing south; not unit
-  c.point_ned_m = Vec3(0.3, 0.0, -5.1);     // ahead and a little above the centre
+  c.normal_ned = Vec3(-2, 0, 0);  // wall in front (north), pushing south; not unit
+  c.point_ned_m = Vec3(0.3, 0.0, -5.1);  // ahead and a little above the centre
   c.normal_impulse_n_s = 0.5;
   c.interval_s = 0.01;
   ContactReactionParams params;
@@ -190,8 +190,8 @@ INSTANTIATE_TEST_SUITE_P(PresetsAndIntegrators, RestInWind,
                                             ::testing::Values(Integrator::kRk4, Integrator::kSemiImplicitEuler)));
 
 TEST_P(RestInWind, AngularRateSettlesToZero) {
-  const ConfigNode root = ConfigNode::load_file(std::string(HILSIM_SOURCE_DIR) + "/models/presets/" +
-                                                std::get<0>(GetParam()) + ".yaml");
+  const ConfigNode root =
+      ConfigNode::load_file(std::string(HILSIM_SOURCE_DIR) + "/models/presets/" + std::get<0>(GetParam()) + ".yaml");
   MultirotorParams p = read_multirotor_params(root);
   p.integrator = std::get<1>(GetParam());
   Multirotor m(p);

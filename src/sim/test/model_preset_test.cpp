@@ -101,7 +101,7 @@ TEST(ModelPreset, IrisMatchesPx4sNoneIrisAirframe) {
   EXPECT_DOUBLE_EQ(p.motor.moment_coefficient_m, 0.05);
   EXPECT_DOUBLE_EQ(p.motor.thrust_model_factor, 0.0);
   ASSERT_EQ(p.rotors.size(), 4u);
-  EXPECT_EQ(p.rotors[0].position_body_m, Vec3(0.1515, 0.245, 0));     // CA_ROTOR0_PX/PY
+  EXPECT_EQ(p.rotors[0].position_body_m, Vec3(0.1515, 0.245, 0));  // CA_ROTOR0_PX/PY
   EXPECT_EQ(p.rotors[1].position_body_m, Vec3(-0.1515, -0.1875, 0));  // CA_ROTOR1_PX/PY
   // thrust linear in the command: half the command, half the full thrust
   const Multirotor m(p);
@@ -114,10 +114,11 @@ TEST(ModelPreset, IrisMatchesPx4sNoneIrisAirframe) {
 }
 
 TEST(ModelPreset, ThrustModelFactorIsValidated) {
-  const std::string text = "type: multirotor\nname: t\nmass_kg: 1\ninertia_kg_m2: [0.01, 0.01, 0.02]\n"
-                           "motor: {thrust_coefficient_n_s2: 1e-5, omega_max_rad_s: 1000, thrust_model_factor: 1.5}\n"
-                           "rotors:\n  - {position_m: [0.1, 0.1, 0], spin: ccw}\n  - {position_m: [-0.1, -0.1, 0], spin: ccw}\n"
-                           "  - {position_m: [0.1, -0.1, 0], spin: cw}\n  - {position_m: [-0.1, 0.1, 0], spin: cw}\n";
+  const std::string text =
+      "type: multirotor\nname: t\nmass_kg: 1\ninertia_kg_m2: [0.01, 0.01, 0.02]\n"
+      "motor: {thrust_coefficient_n_s2: 1e-5, omega_max_rad_s: 1000, thrust_model_factor: 1.5}\n"
+      "rotors:\n  - {position_m: [0.1, 0.1, 0], spin: ccw}\n  - {position_m: [-0.1, -0.1, 0], spin: ccw}\n"
+      "  - {position_m: [0.1, -0.1, 0], spin: cw}\n  - {position_m: [-0.1, 0.1, 0], spin: cw}\n";
   try {
     read_multirotor_params(ConfigNode::load_string(text, "t.yaml"));
     FAIL();
@@ -211,8 +212,7 @@ TEST_F(PresetFiles, MissingPresetListsTheSearchPath) {
 }
 
 TEST_F(PresetFiles, ModelPathEnvironmentVariableComesFirst) {
-  write("x500.yaml",
-        "type: rover\nname: shadow\ntrack_width_m: 0.5\nwheel_radius_m: 0.1\nmax_speed_m_s: 3\n");
+  write("x500.yaml", "type: rover\nname: shadow\ntrack_width_m: 0.5\nwheel_radius_m: 0.1\nmax_speed_m_s: 3\n");
   ::setenv("HILSIM_MODEL_PATH", ("/nonexistent:" + dir_.string()).c_str(), 1);
   const auto dirs = default_model_search_path();
   const auto model = load_model("x500");
@@ -224,7 +224,8 @@ TEST_F(PresetFiles, ModelPathEnvironmentVariableComesFirst) {
 }
 
 TEST_F(PresetFiles, NameDefaultsToTheFileName) {
-  const std::string path = write("my_rover.yaml", "type: rover\ntrack_width_m: 0.5\nwheel_radius_m: 0.1\nmax_speed_m_s: 3\n");
+  const std::string path =
+      write("my_rover.yaml", "type: rover\ntrack_width_m: 0.5\nwheel_radius_m: 0.1\nmax_speed_m_s: 3\n");
   EXPECT_EQ(load_model(path)->name(), "my_rover");
 }
 

@@ -86,13 +86,47 @@ constexpr double kG = 9.80665;
 TEST(ModelRun, HeaderAndOneRowPerDecimatedStep) {
   ModelRunResult r;
   const Csv csv = run({"x500", "--seconds", "2", "--rate", "250", "--decimation", "5"}, &r);
-  const std::vector<std::string> expected = {
-      "t_s", "n_m", "e_m", "d_m", "vn_m_s", "ve_m_s", "vd_m_s", "qw", "qx", "qy", "qz", "roll_deg", "pitch_deg",
-      "yaw_deg", "p_rad_s", "q_rad_s", "r_rad_s", "on_ground", "accel_x_m_s2", "accel_y_m_s2", "accel_z_m_s2",
-      "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s", "mag_x_gauss", "mag_y_gauss", "mag_z_gauss",
-      "baro_pressure_hpa", "baro_temperature_c", "baro_altitude_m", "gps_lat_deg", "gps_lon_deg", "gps_alt_m",
-      "gps_vn_m_s", "gps_ve_m_s", "gps_vd_m_s", "gps_fix", "imu_updated", "mag_updated", "baro_updated",
-      "gps_updated"};
+  const std::vector<std::string> expected = {"t_s",
+                                             "n_m",
+                                             "e_m",
+                                             "d_m",
+                                             "vn_m_s",
+                                             "ve_m_s",
+                                             "vd_m_s",
+                                             "qw",
+                                             "qx",
+                                             "qy",
+                                             "qz",
+                                             "roll_deg",
+                                             "pitch_deg",
+                                             "yaw_deg",
+                                             "p_rad_s",
+                                             "q_rad_s",
+                                             "r_rad_s",
+                                             "on_ground",
+                                             "accel_x_m_s2",
+                                             "accel_y_m_s2",
+                                             "accel_z_m_s2",
+                                             "gyro_x_rad_s",
+                                             "gyro_y_rad_s",
+                                             "gyro_z_rad_s",
+                                             "mag_x_gauss",
+                                             "mag_y_gauss",
+                                             "mag_z_gauss",
+                                             "baro_pressure_hpa",
+                                             "baro_temperature_c",
+                                             "baro_altitude_m",
+                                             "gps_lat_deg",
+                                             "gps_lon_deg",
+                                             "gps_alt_m",
+                                             "gps_vn_m_s",
+                                             "gps_ve_m_s",
+                                             "gps_vd_m_s",
+                                             "gps_fix",
+                                             "imu_updated",
+                                             "mag_updated",
+                                             "baro_updated",
+                                             "gps_updated"};
   EXPECT_EQ(csv.header, expected);
   EXPECT_EQ(model_run_csv_columns(), expected);
   // 2 s * 250 Hz / 5 = 100 rows, every one full
@@ -254,16 +288,16 @@ TEST(ModelRun, BadArgumentsAreRefusedByName) {
   };
   for (const auto& [args, expected] : cases) {
     const std::string msg = error_of(args);
-    EXPECT_EQ(msg.rfind(expected, 0), 0u) << "args ending '" << (args.empty() ? "" : args.back()) << "': got '"
-                                          << msg << "', expected it to start with '" << expected << "'";
+    EXPECT_EQ(msg.rfind(expected, 0), 0u) << "args ending '" << (args.empty() ? "" : args.back()) << "': got '" << msg
+                                          << "', expected it to start with '" << expected << "'";
   }
 }
 
 TEST(ModelRun, ParsesEveryOption) {
-  const ModelRunOptions o = parse_model_run_args({"iris", "--seconds=2.5", "--rate", "500", "--decimation", "2",
-                                                  "--commands", "0:0.1,0.2;1.5:0.3,0.4;", "--armed", "--altitude",
-                                                  "3", "--wind", "1,-2,0.5", "--seed", "42", "--sensors", "s.yaml",
-                                                  "--out", "o.csv", "--plot", "o.png"});
+  const ModelRunOptions o = parse_model_run_args(
+      {"iris",    "--seconds=2.5", "--rate", "500",    "--decimation", "2",      "--commands", "0:0.1,0.2;1.5:0.3,0.4;",
+       "--armed", "--altitude",    "3",      "--wind", "1,-2,0.5",     "--seed", "42",         "--sensors",
+       "s.yaml",  "--out",         "o.csv",  "--plot", "o.png"});
   EXPECT_EQ(o.preset, "iris");
   EXPECT_EQ(o.seconds, 2.5);
   EXPECT_EQ(o.rate_hz, 500.0);

@@ -165,7 +165,7 @@ TEST(Multirotor, CommandMapArmingAndBadInputs) {
   const Multirotor m(x500_params());
   EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(0.0, false), 0.0);
   EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(0.8, false), 0.0);
-  EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(0.0, true), 150.0);   // armed idle spin
+  EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(0.0, true), 150.0);  // armed idle spin
   EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(0.001, true), 150.85);
   EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(1.0, true), 1000.0);
   EXPECT_DOUBLE_EQ(m.commanded_omega_rad_s(1.7, true), 1000.0);
