@@ -38,6 +38,7 @@
 #include <string>
 
 #include "common/mailbox.h"
+#include "common/relaxed_counter.h"
 #include "io/endpoint.h"
 #include "io/reactor.h"
 #include "mavlink/parser.h"
@@ -63,18 +64,22 @@ struct SessionOptions {
   bool quiet = false;  // no log lines (tests)
 };
 
+// Counters of one session. The session's thread writes them; any thread may
+// read them while it runs (relaxed atomics, common/relaxed_counter.h).
+// Counters of one session. The session thread writes them; any thread may
+// read them while it runs (relaxed atomics, common/relaxed_counter.h).
 struct SessionStats {
-  std::uint64_t exchanges = 0;  // sensor messages sent
-  std::uint64_t actuators = 0;  // HIL_ACTUATOR_CONTROLS (or servo packets) received
-  std::uint64_t stale_actuators = 0;  // answers to an older sensor message (applied, no step)
-  std::uint64_t stalls = 0, recoveries = 0, connects = 0, disconnects = 0;
-  std::uint64_t to_router = 0;  // frames handed to the Data Router
-  std::uint64_t from_router = 0;  // frames the router sent to the autopilot
-  std::uint64_t not_routed = 0;  // other MAVLink on a link that is not routed (route_mavlink off)
-  std::uint64_t refused_clients = 0;  // second autopilots turned away from the vehicle's TCP port
-  std::uint64_t send_failures = 0;  // the link refused a sensor frame
-  std::uint64_t invalid_packets = 0;  // servo packets that did not parse
-  std::uint64_t period_overruns = 0;  // simulator-driven ticks that came late by > 1 period
+  RelaxedCounter exchanges;  // sensor messages sent
+  RelaxedCounter actuators;  // HIL_ACTUATOR_CONTROLS (or servo packets) received
+  RelaxedCounter stale_actuators;  // answers to an older sensor message (applied, no step)
+  RelaxedCounter stalls, recoveries, connects, disconnects;
+  RelaxedCounter to_router;  // frames handed to the Data Router
+  RelaxedCounter from_router;  // frames the router sent to the autopilot
+  RelaxedCounter not_routed;  // other MAVLink on a link that is not routed (route_mavlink off)
+  RelaxedCounter refused_clients;  // second autopilots turned away from the vehicle's TCP port
+  RelaxedCounter send_failures;  // the link refused a sensor frame
+  RelaxedCounter invalid_packets;  // servo packets that did not parse
+  RelaxedCounter period_overruns;  // simulator-driven ticks that came late by > 1 period
 };
 
 class VehicleSession {
