@@ -307,7 +307,7 @@ void BM_SensorSuiteUpdate(benchmark::State& state) {
   for (auto _ : state) {
     ++k;
     suite.update(k, static_cast<TimeNs>(k) * period, kin[k & (n - 1)], env, env_samples[k & (n - 1)]);
-    benchmark::DoNotOptimize(suite.outputs().hil_fields_updated);
+    benchmark::DoNotOptimize(suite.outputs().updated);
   }
 }
 BENCHMARK(BM_SensorSuiteUpdate)->ArgName("rate_hz")->Arg(250)->Arg(1000);

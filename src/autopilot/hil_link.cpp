@@ -1,5 +1,7 @@
 #include "autopilot/hil_link.h"
 
+#include "mavlink/hil_sensor_fields.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,10 +13,10 @@ namespace hilsim::autopilot {
 
 namespace {
 
-constexpr std::uint32_t kAccelBits = 0x007;
-constexpr std::uint32_t kGyroBits = 0x038;
-constexpr std::uint32_t kMagBits = 0x1C0;
-constexpr std::uint32_t kBaroBits = 0x1A00;  // abs_pressure, pressure_alt, temperature
+constexpr std::uint32_t kAccelBits = mavlink::hil_sensor_fields::kAccel;
+constexpr std::uint32_t kGyroBits = mavlink::hil_sensor_fields::kGyro;
+constexpr std::uint32_t kMagBits = mavlink::hil_sensor_fields::kMag;
+constexpr std::uint32_t kBaroBits = mavlink::hil_sensor_fields::kBaro;
 constexpr std::uint8_t kOrientationDown = 25;  // MAV_SENSOR_ROTATION_PITCH_270
 
 bool has(std::uint32_t fields, std::uint32_t group) { return (fields & group) == group; }

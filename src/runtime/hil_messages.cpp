@@ -1,5 +1,7 @@
 #include "runtime/hil_messages.h"
 
+#include "mavlink/hil_sensor_fields.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,7 +37,18 @@ std::optional<ActuatorCommand> decode_actuator_controls(const mavlink::Frame& fr
   return c;
 }
 
-mavlink::Frame HilPublisher::hil_sensor(const sim::SensorOutputs& s, std::uint64_t time_usec, std::uint8_t id) {
+std::uint32_t hil_fields_updated(std::uint32_t updated) {
+  namespace f = mavlink::hil_sensor_fields;
+  std::uint32_t bits = 0;
+  if (updated & sim::sensor_updated::kImu) bits |= f::kAccel | f::kGyro;
+  if (updated & sim::sensor_updated::kMag) bits |= f::kMag;
+  if (updated & sim::sensor_updated::kBaro) bits |= f::kBaro;
+  if (updated & sim::sensor_updated::kAirspeed) bits |= f::kDiffPressure;
+  return bits;
+}
+
+mavlink::Frame HilPublisher::hil_sensor(const sim::SensorOutputs& s, std::uint32_t updated, std::uint64_t time_usec,
+                                        std::uint8_t id) {
   mavlink::HilSensor m;
   m.time_usec = time_usec;
   m.xacc = static_cast<float>(s.imu.accel_frd_m_s2.x());
@@ -51,7 +64,7 @@ mavlink::Frame HilPublisher::hil_sensor(const sim::SensorOutputs& s, std::uint64
   m.diff_pressure = static_cast<float>(s.airspeed.diff_pressure_hpa);
   m.pressure_alt = static_cast<float>(s.baro.pressure_altitude_m);
   m.temperature = static_cast<float>(s.baro.temperature_c);
-  m.fields_updated = s.hil_fields_updated;
+  m.fields_updated = hil_fields_updated(updated);
   m.id = id;
   return mavlink::pack(m, sysid_, compid_, next_seq());
 }

@@ -33,12 +33,18 @@ struct ActuatorCommand {
 // nullopt unless the frame is a HIL_ACTUATOR_CONTROLS
 std::optional<ActuatorCommand> decode_actuator_controls(const mavlink::Frame& frame);
 
+// sim::sensor_updated bits -> HIL_SENSOR fields_updated (mavlink/hil_sensor_fields.h)
+std::uint32_t hil_fields_updated(std::uint32_t updated);
+
 class HilPublisher {
  public:
   // sysid/compid the frames carry (the vehicle's system, component 200 = IMU)
   HilPublisher(std::uint8_t sysid, std::uint8_t compid = 200) : sysid_(sysid), compid_(compid) {}
 
-  mavlink::Frame hil_sensor(const sim::SensorOutputs& s, std::uint64_t time_usec, std::uint8_t id = 0);
+  // `updated`: the sim::sensor_updated bits of the sensors that produced new
+  // values since the last HIL_SENSOR (mapped to fields_updated's groups)
+  mavlink::Frame hil_sensor(const sim::SensorOutputs& s, std::uint32_t updated, std::uint64_t time_usec,
+                            std::uint8_t id = 0);
   mavlink::Frame hil_gps(const sim::GpsSample& gps, std::uint64_t time_usec, std::uint8_t id = 0);
   // ground truth; never for HITL (it overwrites the board's estimates)
   mavlink::Frame hil_state_quaternion(const sim::KinematicSample& truth, const geo::Geodesy& geodesy,

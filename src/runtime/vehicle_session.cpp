@@ -1,5 +1,7 @@
 #include "runtime/vehicle_session.h"
 
+#include "mavlink/enums.h"
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -15,8 +17,6 @@
 namespace hilsim::runtime {
 namespace {
 
-constexpr std::uint16_t kCmdSetMessageInterval = 511;
-constexpr std::uint32_t kMsgHilStateQuaternion = 115;
 constexpr TimeNs kWatchdogPeriodNs = 50 * kNsPerMs;
 constexpr int kMaxSubsteps = 100000;
 
@@ -207,8 +207,8 @@ void VehicleSession::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
     return;
   }
   mavlink::CommandLong c;
-  if (mavlink::unpack(f, c) && c.command == kCmdSetMessageInterval &&
-      static_cast<std::uint32_t>(c.param1) == kMsgHilStateQuaternion) {
+  if (mavlink::unpack(f, c) && c.command == mavlink::MAV_CMD_SET_MESSAGE_INTERVAL &&
+      static_cast<std::uint32_t>(c.param1) == mavlink::HilStateQuaternion::kId) {
     // PX4 asks the simulator for ground truth; it is not for the router
     if (config_.link.send_ground_truth && c.param2 > 0) {
       ground_truth_interval_us_ = static_cast<std::uint64_t>(c.param2);
@@ -290,7 +290,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   for (int i = 0; i < kMaxSubsteps; ++i) {
     step_vehicle();
     const sim::SensorOutputs& s = vehicle_->sensors();
-    fields |= s.hil_fields_updated;
+    fields |= s.updated;
     gps = gps || s.gps_updated;
     range = range || s.range_updated;
     flow = flow || s.optical_flow_updated;
@@ -315,7 +315,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
     send_frame(publisher_.system_time(options_.start_unix_us + time_usec, time_usec));
     next_system_time_us_ = time_usec + 1000000;
   }
-  const mavlink::Frame sensor = publisher_.hil_sensor(s, time_usec);
+  const mavlink::Frame sensor = publisher_.hil_sensor(s, fields, time_usec);
   if (!link_ || !link_->send(sensor.data(), sensor.size())) ++stats_.send_failures;
   const TimeNs t2 = io::monotonic_now_ns();
 

@@ -22,10 +22,10 @@ SensorSuite::SensorSuite(const SensorSuiteConfig& config) : config_(config) {
 
 void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicSample& kin, const Environment& env,
                          const EnvironmentSample& env_sample, const WorldQuery& world) {
-  namespace f = hil_sensor_fields;
+  namespace f = sensor_updated;
   const RigidBodyState& s = kin.state;
   out_.t_ns = t_ns;
-  out_.hil_fields_updated = 0;
+  out_.updated = 0;
   out_.gps_updated = false;
   out_.range_updated = false;
   out_.optical_flow_updated = false;
@@ -33,21 +33,21 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
   if (imu_ &&
       imu_->update(step_index, t_ns, specific_force_frd_m_s2(kin, env_sample.gravity_ned_m_s2), s.omega_body_rad_s)) {
     out_.imu = imu_->sample();
-    out_.hil_fields_updated |= f::kAccel | f::kGyro;
+    out_.updated |= f::kImu;
   }
   if (mag_ && mag_->due(step_index)) {
     out_.mag = mag_->measure(t_ns, s.q_ned_body, env.magnetic_field_ned_gauss(s.p_ned_m));
-    out_.hil_fields_updated |= f::kMag;
+    out_.updated |= f::kMag;
   }
   if (baro_ && baro_->due(step_index)) {
     out_.baro = baro_->measure(t_ns, env.altitude_msl_m(s.p_ned_m));
-    out_.hil_fields_updated |= f::kBaro;
+    out_.updated |= f::kBaro;
   }
   if (airspeed_ && airspeed_->due(step_index)) {
     const AtmosphereSample air = env.atmosphere(s.p_ned_m);
     out_.airspeed = airspeed_->measure(t_ns, s.q_ned_body, s.v_ned_m_s, env_sample.wind_ned_m_s, air.density_kg_m3,
                                        air.temperature_k);
-    out_.hil_fields_updated |= f::kDiffPressure;
+    out_.updated |= f::kAirspeed;
   }
   if (gps_ && gps_->due(step_index)) {
     out_.gps = gps_->measure(t_ns, s.p_ned_m, s.v_ned_m_s, env.geodesy());

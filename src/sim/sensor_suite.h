@@ -6,8 +6,7 @@
 // (divisor = sim rate / sensor rate), so sensor rates are decoupled from the
 // simulation rate. The IMU also sees every step in between when it averages.
 // SensorOutputs holds the latest value of every sensor and, for this step
-// only, which of them were updated: hil_fields_updated uses HIL_SENSOR's
-// fields_updated bits, so a publisher can send it as is.
+// only, which of them were updated (sensor_updated bits).
 //
 // Seeds: each sensor's generator is seeded from config.seed through
 // Rng::derive_seed with a fixed stream number per sensor, so one seed gives
@@ -34,18 +33,16 @@
 
 namespace hilsim::sim {
 
-// HIL_SENSOR fields_updated bits (PX4 uses a group only when all its bits are set)
-namespace hil_sensor_fields {
-inline constexpr std::uint32_t kAccel = 0x007;
-inline constexpr std::uint32_t kGyro = 0x038;
-inline constexpr std::uint32_t kMag = 0x1C0;
-inline constexpr std::uint32_t kAbsPressure = 0x200;
-inline constexpr std::uint32_t kDiffPressure = 0x400;
-inline constexpr std::uint32_t kPressureAlt = 0x800;
-inline constexpr std::uint32_t kTemperature = 0x1000;
-inline constexpr std::uint32_t kBaro = kAbsPressure | kPressureAlt | kTemperature;
-inline constexpr std::uint32_t kAll = 0x1FFF;
-}  // namespace hil_sensor_fields
+// Which of the suite's IMU-rate sensors a step updated (SensorOutputs::updated).
+// The simulator's own flags: a publisher maps them to its protocol's bits
+// (runtime/hil_messages.h does, to HIL_SENSOR's fields_updated).
+namespace sensor_updated {
+inline constexpr std::uint32_t kImu = 1u << 0;  // accelerometer and gyro
+inline constexpr std::uint32_t kMag = 1u << 1;
+inline constexpr std::uint32_t kBaro = 1u << 2;  // pressure, pressure altitude, temperature
+inline constexpr std::uint32_t kAirspeed = 1u << 3;  // differential pressure
+inline constexpr std::uint32_t kAll = kImu | kMag | kBaro | kAirspeed;
+}  // namespace sensor_updated
 
 struct SensorSuiteConfig {
   double sim_rate_hz = 250.0;
@@ -70,15 +67,15 @@ struct SensorOutputs {
   RangeSample range;
   OpticalFlowSample optical_flow;
   // what this step updated
-  std::uint32_t hil_fields_updated = 0;
+  std::uint32_t updated = 0;  // sensor_updated bits
   bool gps_updated = false;
   bool range_updated = false;
   bool optical_flow_updated = false;
 
-  bool imu_updated() const { return (hil_fields_updated & hil_sensor_fields::kAccel) != 0; }
-  bool mag_updated() const { return (hil_fields_updated & hil_sensor_fields::kMag) != 0; }
-  bool baro_updated() const { return (hil_fields_updated & hil_sensor_fields::kAbsPressure) != 0; }
-  bool airspeed_updated() const { return (hil_fields_updated & hil_sensor_fields::kDiffPressure) != 0; }
+  bool imu_updated() const { return (updated & sensor_updated::kImu) != 0; }
+  bool mag_updated() const { return (updated & sensor_updated::kMag) != 0; }
+  bool baro_updated() const { return (updated & sensor_updated::kBaro) != 0; }
+  bool airspeed_updated() const { return (updated & sensor_updated::kAirspeed) != 0; }
 };
 
 class SensorSuite {

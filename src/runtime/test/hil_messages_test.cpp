@@ -17,9 +17,9 @@ TEST(HilPublisher, HilSensorCarriesTheOutputsAndPx4Bits) {
   s.baro.pressure_hpa = 955.0;
   s.baro.temperature_c = 12.0;
   s.baro.pressure_altitude_m = 488.0;
-  s.hil_fields_updated = sim::hil_sensor_fields::kAccel | sim::hil_sensor_fields::kGyro | sim::hil_sensor_fields::kBaro;
+  const std::uint32_t updated = sim::sensor_updated::kImu | sim::sensor_updated::kBaro;
   HilPublisher pub(3);
-  const mavlink::Frame f = pub.hil_sensor(s, 123456);
+  const mavlink::Frame f = pub.hil_sensor(s, updated, 123456);
   mavlink::HilSensor m;
   ASSERT_TRUE(mavlink::unpack(f, m));
   EXPECT_EQ(f.sysid, 3);
@@ -29,8 +29,13 @@ TEST(HilPublisher, HilSensorCarriesTheOutputsAndPx4Bits) {
   EXPECT_FLOAT_EQ(m.xmag, 0.21f);
   EXPECT_FLOAT_EQ(m.abs_pressure, 955.0f);
   EXPECT_EQ(m.fields_updated, 0x1A3Fu);  // accel, gyro, baro groups complete; no mag
+  // every sim flag maps to its whole group
+  EXPECT_EQ(hil_fields_updated(sim::sensor_updated::kAll), 0x1FFFu);
+  EXPECT_EQ(hil_fields_updated(sim::sensor_updated::kMag), 0x1C0u);
+  EXPECT_EQ(hil_fields_updated(sim::sensor_updated::kAirspeed), 0x400u);
+  EXPECT_EQ(hil_fields_updated(0), 0u);
   // sequence numbers advance per frame on the link
-  EXPECT_EQ(pub.hil_sensor(s, 1).seq, f.seq + 1);
+  EXPECT_EQ(pub.hil_sensor(s, updated, 1).seq, f.seq + 1);
 }
 
 TEST(HilPublisher, HilGpsUnitsAndCourse) {

@@ -12,7 +12,7 @@
 namespace hilsim::sim {
 namespace {
 
-namespace f = hil_sensor_fields;
+namespace f = sensor_updated;
 
 SensorSuiteConfig all_sensors(double sim_rate_hz, std::uint64_t seed) {
   SensorSuiteConfig c;
@@ -47,7 +47,7 @@ void append_vec(std::vector<unsigned char>& out, const Vec3& v) {
 
 // every output field as bytes (not the struct itself, whose padding is unspecified)
 void serialise(std::vector<unsigned char>& out, const SensorOutputs& o) {
-  append(out, o.hil_fields_updated);
+  append(out, o.updated);
   append(out, o.gps_updated);
   append_vec(out, o.imu.accel_frd_m_s2);
   append_vec(out, o.imu.gyro_frd_rad_s);
@@ -106,16 +106,13 @@ TEST(SensorSuite, SensorsFireAtTheirOwnRates) {
     const KinematicSample k = moving(i, 0.004);
     suite.update(i, i * 4 * kNsPerMs, k, env, env.sample(k.state.p_ned_m, i * 4 * kNsPerMs));
     const SensorOutputs& o = suite.outputs();
-    const std::uint32_t bits = o.hil_fields_updated;
-    // groups are all-or-nothing
-    EXPECT_TRUE((bits & f::kAccel) == 0 || (bits & f::kAccel) == f::kAccel);
-    EXPECT_TRUE((bits & f::kBaro) == 0 || (bits & f::kBaro) == f::kBaro);
+    const std::uint32_t bits = o.updated;
     EXPECT_EQ(bits & ~f::kAll, 0u);
     if (i == 0) {
       EXPECT_EQ(bits, f::kAll);
     }
     if (i == 1) {
-      EXPECT_EQ(bits, f::kAccel | f::kGyro);
+      EXPECT_EQ(bits, f::kImu);
     }
     imu += o.imu_updated();
     mag += o.mag_updated();
@@ -188,7 +185,7 @@ TEST(SensorSuite, DisabledSensorsStaySilent) {
   Environment env(EnvironmentConfig{});
   KinematicSample k;
   suite.update(0, 0, k, env, env.sample(k.state.p_ned_m, 0));
-  EXPECT_EQ(suite.outputs().hil_fields_updated, f::kAccel | f::kGyro | f::kBaro);
+  EXPECT_EQ(suite.outputs().updated, f::kImu | f::kBaro);
   EXPECT_FALSE(suite.outputs().gps_updated);
 }
 
