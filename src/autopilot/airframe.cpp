@@ -169,18 +169,7 @@ bool looks_like_path(const std::string& s) {
 
 }  // namespace
 
-std::vector<std::string> default_airframe_search_path() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("HILSIM_AIRFRAME_PATH")) {
-    std::stringstream in(env);
-    std::string dir;
-    while (std::getline(in, dir, ':')) {
-      if (!dir.empty()) dirs.push_back(dir);
-    }
-  }
-  for (const std::string& d : data_dirs("airframes")) dirs.push_back(d);
-  return dirs;
-}
+std::vector<std::string> default_airframe_search_path() { return search_path("HILSIM_AIRFRAME_PATH", "airframes"); }
 
 Airframe load_airframe(const std::string& key, const std::vector<std::string>& search_dirs) {
   if (key.empty()) throw ConfigError("airframe: empty name");

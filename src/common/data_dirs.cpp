@@ -8,15 +8,26 @@ namespace hilsim {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> data_roots() {
-  std::vector<std::string> roots;
-  if (const char* env = std::getenv("HILSIM_DATA_DIR")) {
+std::vector<std::string> env_path_list(const char* variable) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv(variable)) {
     std::stringstream in(env);
     std::string dir;
     while (std::getline(in, dir, ':')) {
-      if (!dir.empty()) roots.push_back(dir);
+      if (!dir.empty()) dirs.push_back(dir);
     }
   }
+  return dirs;
+}
+
+std::vector<std::string> search_path(const char* variable, std::string_view kind) {
+  std::vector<std::string> dirs = env_path_list(variable);
+  for (std::string& d : data_dirs(kind)) dirs.push_back(std::move(d));
+  return dirs;
+}
+
+std::vector<std::string> data_roots() {
+  std::vector<std::string> roots = env_path_list("HILSIM_DATA_DIR");
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec && exe.has_parent_path()) {

@@ -22,6 +22,11 @@
 namespace hilsim {
 
 std::vector<std::string> data_roots();
+// the non-empty entries of a colon-separated directory list in an
+// environment variable (none when it is unset)
+std::vector<std::string> env_path_list(const char* variable);
+// the user's directories from `variable`, then the shipped data_dirs(kind)
+std::vector<std::string> search_path(const char* variable, std::string_view kind);
 // root + "/" + kind for every root where that directory exists
 std::vector<std::string> data_dirs(std::string_view kind);
 // the first root/kind/relative_path that is a regular file; empty when none

@@ -65,18 +65,7 @@ bool looks_like_path(const std::string& s) {
 
 }  // namespace
 
-std::vector<std::string> default_model_search_path() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("HILSIM_MODEL_PATH")) {
-    std::stringstream in(env);
-    std::string dir;
-    while (std::getline(in, dir, ':')) {
-      if (!dir.empty()) dirs.push_back(dir);
-    }
-  }
-  for (const std::string& dir : data_dirs("presets")) dirs.push_back(dir);
-  return dirs;
-}
+std::vector<std::string> default_model_search_path() { return search_path("HILSIM_MODEL_PATH", "presets"); }
 
 std::string find_model_preset(const std::string& name_or_path, const std::vector<std::string>& search_dirs) {
   if (name_or_path.empty()) throw ConfigError("model preset: empty name");

@@ -56,5 +56,17 @@ TEST_F(DataDirsTest, FindsFilesOnlyWhereTheyAre) {
   EXPECT_NE(describe_data_dirs("worlds").find((root_ / "worlds").string()), std::string::npos);
 }
 
+TEST_F(DataDirsTest, UserDirectoriesComeBeforeTheShippedOnes) {
+  ::setenv("HILSIM_TEST_PATH", "/a::/b:", 1);
+  EXPECT_EQ(env_path_list("HILSIM_TEST_PATH"), (std::vector<std::string>{"/a", "/b"}));
+  const std::vector<std::string> dirs = search_path("HILSIM_TEST_PATH", "airframes");
+  ASSERT_GE(dirs.size(), 3u);
+  EXPECT_EQ(dirs[0], "/a");
+  EXPECT_EQ(dirs[1], "/b");
+  EXPECT_EQ(dirs[2], (root_ / "airframes").string());
+  ::unsetenv("HILSIM_TEST_PATH");
+  EXPECT_TRUE(env_path_list("HILSIM_TEST_PATH").empty());
+}
+
 }  // namespace
 }  // namespace hilsim
