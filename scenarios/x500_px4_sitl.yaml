@@ -1,6 +1,9 @@
 # One x500 flown by an unmodified PX4 SITL build (or hilsim-autopilot -i 0).
-#   hilsim run scenarios/x500_px4_sitl.yaml
-#   PX4_SIM_MODEL=none_iris make px4_sitl_default   # or: px4 -i 0 with PX4_SYS_AUTOSTART=10016
+#   hilsim run scenarios/x500_px4_sitl.yaml --px4 PX4-Autopilot/build/px4_sitl_default
+# starts PX4 for you (none_iris airframe + scenarios/px4/x500.env parameters);
+# or start it by hand after hilsim (docs/autopilots/px4.md):
+#   set -a; . scenarios/px4/x500.env; set +a
+#   PX4_SYS_AUTOSTART=10016 PX4_SIM_MODEL=none_iris px4 -d -i 0 <build>/etc   # in a scratch dir with an etc link
 # PX4 connects to TCP 4560; QGroundControl listens on UDP 14550 and hears PX4
 # itself (PX4's own MAVLink, UDP 18570 -> 14550): hilsim does not relay the
 # simulator link (route_mavlink is off for PX4 SITL).
