@@ -34,24 +34,39 @@ TEST(TimingProbe, HeaderMatchesWhatTheReportReads) {
   EXPECT_EQ(read_all(path), "k,t_sns_ns,t_c_ns,t_cs_ns\n");
 }
 
-TEST(TimingProbe, RowsAreWrittenWhenFullAndAtTheEnd) {
+TEST(TimingProbe, RowsReachTheFileFromTheWriterThread) {
   const std::string path = ::testing::TempDir() + "/board_rows.csv";
   {
     TimingProbe probe(path, 3, &fake_now);
     EXPECT_EQ(probe.now_ns(), 42);
     probe.record(1000, 1500, 1600);
     probe.record(5000, 5400, 5450);
-    EXPECT_EQ(read_all(path), "k,t_sns_ns,t_c_ns,t_cs_ns\n");  // buffered, not written
-    EXPECT_EQ(probe.buffered(), 2u);
-    probe.record(9000, 9300, 9310);  // fills the buffer: written out
+    probe.record(9000, 9300, 9310);
+    // the control thread did not write: flush() waits for the writer thread
+    probe.flush();
     EXPECT_EQ(probe.buffered(), 0u);
+    EXPECT_EQ(probe.written(), 3u);
     EXPECT_EQ(read_all(path), "k,t_sns_ns,t_c_ns,t_cs_ns\n0,1000,1500,1600\n1,5000,5400,5450\n2,9000,9300,9310\n");
     probe.record(13000, 13250, 1700000000123456789);
     EXPECT_EQ(probe.cycles(), 4u);
   }
+  // the destructor writes what is left
   EXPECT_EQ(read_all(path),
             "k,t_sns_ns,t_c_ns,t_cs_ns\n0,1000,1500,1600\n1,5000,5400,5450\n2,9000,9300,9310\n"
             "3,13000,13250,1700000000123456789\n");
+}
+
+// a burst larger than the queue: rows are dropped and counted, never waited
+// for, and every row either reaches the file or is counted as dropped
+TEST(TimingProbe, AFullQueueDropsAndCountsNeverBlocks) {
+  const std::string path = ::testing::TempDir() + "/board_burst.csv";
+  TimingProbe probe(path, 4, &fake_now);
+  for (int i = 0; i < 20000; ++i) probe.record(i, i + 1, i + 2);
+  probe.flush();
+  EXPECT_EQ(probe.cycles(), 20000u);
+  EXPECT_GT(probe.dropped(), 0u);
+  EXPECT_EQ(probe.written() + probe.dropped(), 20000u);
+  EXPECT_EQ(probe.write_errors(), 0u);
 }
 
 TEST(TimingProbe, UnwritablePathIsAnError) {
