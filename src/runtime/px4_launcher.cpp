@@ -17,6 +17,8 @@
 #include "common/config.h"
 #include "common/data_dirs.h"
 
+extern char** environ;
+
 namespace hilsim::runtime {
 
 namespace fs = std::filesystem;
@@ -86,11 +88,30 @@ void Px4Launcher::start() {
     const std::string exe = (build / "bin" / "px4").string();
     const std::string etc_arg = (build / "etc").string();
     const std::string instance = std::to_string(p.instance);
+    // everything the child needs is built here: after fork() in this
+    // multi-threaded process the child may only make async-signal-safe calls
+    std::vector<std::string> env_strings;
+    for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+      const std::string entry = *e;
+      const std::string key = entry.substr(0, entry.find('='));
+      bool overridden = false;
+      for (const auto& kv : env) overridden = overridden || kv.first == key;
+      if (!overridden) env_strings.push_back(entry);
+    }
+    for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
+    std::vector<char*> envp;
+    for (std::string& e : env_strings) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    std::string arg0 = exe, arg_d = "-d", arg_i = "-i", arg_n = instance, arg_etc = etc_arg;
+    char* argv[] = {arg0.data(), arg_d.data(), arg_i.data(), arg_n.data(), arg_etc.data(), nullptr};
+    const std::string work_dir = p.work_dir;
     const int log_fd = ::open(p.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (log_fd < 0) throw std::runtime_error(p.log_path + ": " + std::strerror(errno));
+    const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     const pid_t pid = fork();
     if (pid < 0) {
       ::close(log_fd);
+      if (null_fd >= 0) ::close(null_fd);
       throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     }
     if (pid == 0) {
@@ -101,13 +122,12 @@ void Px4Launcher::start() {
       sigprocmask(SIG_SETMASK, &none, nullptr);
       dup2(log_fd, STDOUT_FILENO);
       dup2(log_fd, STDERR_FILENO);
-      const int null_fd = ::open("/dev/null", O_RDONLY);
       if (null_fd >= 0) dup2(null_fd, STDIN_FILENO);
-      if (chdir(p.work_dir.c_str()) != 0) _exit(126);
-      for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
-      execl(exe.c_str(), exe.c_str(), "-d", "-i", instance.c_str(), etc_arg.c_str(), static_cast<char*>(nullptr));
+      if (chdir(work_dir.c_str()) != 0) _exit(126);
+      execve(argv[0], argv, envp.data());
       _exit(127);
     }
+    if (null_fd >= 0) ::close(null_fd);
     ::close(log_fd);
     setpgid(pid, pid);
     p.pid = pid;
