@@ -13,21 +13,12 @@
 // scripts); all: every address it has heard (QGroundControl).
 // Exit code 0 when every vehicle completed its mission.
 const dgram = require('dgram');
-const path = require('path');
 const { PassThrough } = require('stream');
-let mavlink;
-try {
-  mavlink = require('node-mavlink');
-} catch (e) {
-  mavlink = require(path.join(__dirname, '..', '..', 'test', 'node', 'node_modules', 'node-mavlink'));
-}
+const { loadMavlink, options } = require('./gcs_common');
+const mavlink = loadMavlink();
 const { common, minimal } = mavlink;
 
-const args = process.argv.slice(2);
-const opt = (name, def) => {
-  const i = args.indexOf(`--${name}`);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : def;
-};
+const opt = options();
 const port = Number(opt('port', 14550));
 const vehicles = opt('vehicles', '1').split(',').map(Number);
 const side = Number(opt('side', 20));

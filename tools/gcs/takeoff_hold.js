@@ -12,21 +12,12 @@
 // --settle: sim seconds after the takeoff command before the window opens
 // --hold:   sim seconds of the window
 const dgram = require('dgram');
-const path = require('path');
 const { PassThrough } = require('stream');
-let mavlink;
-try {
-  mavlink = require('node-mavlink');
-} catch (e) {
-  mavlink = require(path.join(__dirname, '..', '..', 'test', 'node', 'node_modules', 'node-mavlink'));
-}
+const { loadMavlink, options } = require('./gcs_common');
+const mavlink = loadMavlink();
 const { common, minimal } = mavlink;
 
-const args = process.argv.slice(2);
-const opt = (name, def) => {
-  const i = args.indexOf(`--${name}`);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : def;
-};
+const opt = options();
 const port = Number(opt('port', 14550));
 const sysid = Number(opt('sysid', 1));
 const settleS = Number(opt('settle', 10));
