@@ -44,8 +44,14 @@ int cmd_validate(int argc, char** argv) {
         throw hilsim::ConfigError(sc.file + ": vehicle '" + v.name + "': " + e.what());
       }
     }
+    std::shared_ptr<hilsim::world::World> world;
+    if (sc.has_world) world = hilsim::runtime::make_world(sc);
     std::printf("%s: ok — scenario '%s', %zu vehicle(s), %.0f Hz, %s\n", argv[0], sc.name.c_str(), sc.vehicles.size(),
                 sc.sim_rate_hz, hilsim::runtime::to_string(sc.sync));
+    if (world)
+      std::printf("  world %s: %zu obstacle geoms, %zu objects, %zu sound sources, %zu areas\n",
+                  sc.world.file.empty() ? "(flat floor)" : sc.world.file.c_str(), world->obstacle_count(),
+                  world->object_count(), sc.world.sounds.size(), sc.world.areas.size());
     for (const auto& v : sc.vehicles)
       std::printf("  %-12s sysid %3d  model %-8s link %-14s port %5d  pose N %.1f E %.1f\n", v.name.c_str(), v.sysid,
                   v.model.c_str(), hilsim::runtime::to_string(v.link.kind), v.link.port, v.pose.north_m, v.pose.east_m);

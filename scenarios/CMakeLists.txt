@@ -13,6 +13,14 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   add_test(NAME mission.node_gcs_three_vehicles
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 3 24550 24560)
   set_tests_properties(mission.node_gcs_three_vehicles PROPERTIES LABELS mission TIMEOUT 200)
+  # the same mission in worlds/obstacles.xml (world in-process): flown, and not one collision
+  add_test(NAME mission.obstacles_world_three_vehicles
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 3 24552 24580 obstacles.xml)
+  # a mission at 3 m that runs into wall_east: the hit is logged with the wall's name and normal
+  add_test(NAME world.mission_into_a_wall_is_logged
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_collision_test.sh ${PROJECT_BINARY_DIR} 24554 24590)
+  set_tests_properties(mission.obstacles_world_three_vehicles world.mission_into_a_wall_is_logged
+                       PROPERTIES LABELS "mission;world" TIMEOUT 200)
 endif()
 
 # a real PX4 SITL (HILSIM_PX4_BUILD, docs/autopilots/px4.md) flies the shipped

@@ -3,9 +3,11 @@
 # core in lockstep, a node-mavlink ground station uploading a 4-waypoint
 # mission to each through hilsim's Data Router, flying it, landing and
 # disarming, every waypoint reached within 1 m (mission_gcs.js exits 0 only then).
-#   scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT
+# With WORLD (a world file, e.g. obstacles.xml) the vehicles fly in that
+# world, in-process, and the run must also end without a single collision.
+#   scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT [WORLD]
 set -uo pipefail
-build=$1 n=$2 gcs_port=$3 base=$4
+build=$1 n=$2 gcs_port=$3 base=$4 world=${5:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 pids=()
@@ -19,6 +21,7 @@ vehicles:
      link: {kind: px4-sitl, port: $base, timeout_s: 2.0, route_mavlink: true}}
 ground_stations: [udp:127.0.0.1:$gcs_port]
 YAML
+[ -n "$world" ] && echo "world: {file: $world}" >> "$work/scenario.yaml"
 node "$root/tools/gcs/mission_gcs.js" --port "$gcs_port" --vehicles "$(seq -s, 1 "$n")" --timeout 150 \
   > "$work/gcs.jsonl" 2> "$work/gcs.log" &
 gcs=$!
@@ -32,5 +35,13 @@ done
 wait "$gcs"
 status=$?
 cat "$work/gcs.jsonl"
+if [ -n "$world" ] && [ "$status" -eq 0 ]; then
+  kill -INT "${pids[0]}" 2>/dev/null
+  wait "${pids[0]}" 2>/dev/null
+  grep -E "world:|impacts" "$work/core.txt"
+  if ! grep -q "world: " "$work/core.txt"; then echo "no world in the core's summary"; status=1; fi
+  if grep -E "impacts [1-9]" "$work/core.txt"; then echo "a vehicle hit something"; status=1; fi
+  grep "collision:" "$work/core.log" | head -5
+fi
 [ "$status" -eq 0 ] || { echo "--- gcs log"; cat "$work/gcs.log"; echo "--- core log"; tail -20 "$work/core.log"; }
 exit "$status"

@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev clang-format clang-tidy
   libeigen3-dev libgeographiclib-dev libyaml-cpp-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+  libmujoco-dev
   python3 python3-matplotlib python3-numpy
   socat
 )

@@ -10,12 +10,13 @@
 #include "math/rotation.h"
 #include "router/tlog.h"
 #include "runtime/realtime.h"
+#include "sim/collision_shape.h"
 #include "sim/model_preset.h"
 #include "sim/sensor_config.h"
 
 namespace hilsim::runtime {
 
-std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& sc, const VehicleConfig& vc) {
+std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& sc, const VehicleConfig& vc, const sim::WorldQuery* world) {
   sim::VehicleSetup setup;
   setup.name = vc.name;
   setup.sim_rate_hz = sc.sim_rate_hz;
@@ -37,7 +38,30 @@ std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& sc, const VehicleConf
   const SyncMode sync = vc.sync.value_or(hitl ? SyncMode::kSimulatorDriven : sc.sync);
   if ((hitl || sync == SyncMode::kSimulatorDriven) && vc.link.kind != LinkKind::kArduPilotJson && !imu_rate_given)
     setup.sensors.imu.rate_hz = vc.link.hitl_rate_hz;
-  return std::make_unique<sim::Vehicle>(sim::load_model(vc.model), setup);
+  return std::make_unique<sim::Vehicle>(sim::load_model(vc.model), setup, world);
+}
+
+std::shared_ptr<world::World> make_world(const Scenario& sc, std::vector<sim::CollisionShape>* shapes) {
+  // one MuJoCo model for the world, every vehicle a body in it
+  std::vector<world::VehicleEntry> entries;
+  for (const VehicleConfig& vc : sc.vehicles) {
+    world::VehicleEntry e;
+    try {
+      e.shape = sim::load_collision_shape(vc.model);
+    } catch (const ConfigError& err) {
+      throw ConfigError(sc.file + ": vehicle '" + vc.name + "': " + err.what());
+    }
+    e.name = vc.name;
+    e.initial.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
+    e.initial.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+    if (shapes) shapes->push_back(e.shape);
+    entries.push_back(std::move(e));
+  }
+  try {
+    return std::make_shared<world::World>(sc.world, entries);
+  } catch (const world::WorldError& e) {
+    throw ConfigError(sc.file + ": world: " + e.what());
+  }
 }
 
 FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options)
@@ -54,13 +78,18 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   }
   const bool realtime = options_.realtime.value_or(scenario_.realtime);
 
+  std::vector<sim::CollisionShape> shapes;
+  if (scenario_.has_world) world_ = make_world(scenario_, &shapes);
+
   for (const VehicleConfig& vc : scenario_.vehicles) {
     SessionOptions vo = so;
     vo.sync = vc.sync.value_or(scenario_.sync);
     if (vc.link.kind == LinkKind::kPx4HitlSerial && !vc.sync) vo.sync = SyncMode::kSimulatorDriven;
     if (vc.link.kind == LinkKind::kArduPilotJson) vo.sync = SyncMode::kBoardDriven;
     try {
-      sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc), vo));
+      std::unique_ptr<world::VehicleWorld> view = world_ ? world_->make_view(sessions_.size()) : nullptr;
+      sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc, view.get()), vo));
+      if (view) sessions_.back()->attach_world(std::move(view), shapes[sessions_.size() - 1]);
     } catch (const ConfigError& e) {
       throw ConfigError(scenario_.file + ": vehicle '" + vc.name + "': " + e.what());
     } catch (const std::invalid_argument& e) {
@@ -167,9 +196,28 @@ void FrameworkCore::start() {
   started_ = true;
 }
 
+void FrameworkCore::drain_collision_events() {
+  world::CollisionEvent ev;
+  for (const auto& s : sessions_) {
+    while (s->pop_collision_event(ev)) {
+      if (options_.quiet) continue;
+      const std::string what = world_ ? world_->geom_label(ev.obstacle_geom) : std::string("?");
+      if (ev.begin)
+        std::fprintf(stderr,
+                     "hilsim: [%s] collision: hit '%s' at sim t=%.3f s, %.2f m/s, normal NED (%.2f, %.2f, %.2f)\n",
+                     s->name().c_str(), what.c_str(), ns_to_s(ev.sim_time_ns), ev.approach_speed_m_s, ev.normal_ned.x(),
+                     ev.normal_ned.y(), ev.normal_ned.z());
+      else
+        std::fprintf(stderr, "hilsim: [%s] collision: clear of '%s' at sim t=%.3f s, impulse %.3f N s\n",
+                     s->name().c_str(), what.c_str(), ns_to_s(ev.sim_time_ns), ev.impulse_n_s);
+    }
+  }
+}
+
 void FrameworkCore::wait() {
   const bool timed = options_.duration_s.value_or(scenario_.duration_s) > 0;
   while (!stop_requested()) {
+    drain_collision_events();
     if (timed) {
       bool all = true;
       for (auto& s : shards_) all = all && s->all_finished();
@@ -186,6 +234,7 @@ void FrameworkCore::stop() {
   for (auto& s : shards_) s->join();
   se_stop_.store(true);
   if (se_thread_.joinable()) se_thread_.join();
+  drain_collision_events();
   gs_->request_stop();
   gs_->join();
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
@@ -208,6 +257,18 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                  wall_s_ > 0 ? sim_s / wall_s_ : 0.0, static_cast<unsigned long long>(st.stalls),
                  static_cast<unsigned long long>(st.stale_actuators), static_cast<unsigned long long>(st.to_router),
                  static_cast<unsigned long long>(st.from_router));
+  }
+  if (world_) {
+    std::fprintf(out, "  world: %s, %zu obstacle geoms, %zu objects\n",
+                 scenario_.world.file.empty() ? "flat floor" : scenario_.world.file.c_str(), world_->obstacle_count(),
+                 world_->object_count());
+    for (const auto& s : sessions_) {
+      const SessionStats& st = s->stats();
+      const double steps = static_cast<double>(s->vehicle().step_index());
+      std::fprintf(out, "  %-12s impacts %llu, steps in contact %llu, world %.2f us/step\n", s->name().c_str(),
+                   static_cast<unsigned long long>(st.impacts), static_cast<unsigned long long>(st.contact_steps),
+                   steps > 0 ? static_cast<double>(st.world_ns) / steps / 1000.0 : 0.0);
+    }
   }
   for (const auto& sh : shards_)
     if (sh->mean_lateness_us() > 0 || sh->overruns() > 0)

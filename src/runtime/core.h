@@ -57,12 +57,17 @@ class FrameworkCore {
   VehicleSession* session(const std::string& name) const;
   const Scenario& scenario() const { return scenario_; }
   double wall_seconds() const { return wall_s_; }
+  // the in-process world (null without a `world:` section)
+  const world::World* world() const { return world_.get(); }
+  // log the vehicles' collision events (wait() does this every 5 ms)
+  void drain_collision_events();
   // SE-thread cycles so far (0 without a world)
   std::uint64_t se_cycles() const { return se_cycles_.load(); }
 
  private:
   Scenario scenario_;
   RunOptions options_;
+  std::shared_ptr<world::World> world_;  // outlives the sessions' views
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
   std::unique_ptr<GroundStation> gs_;
@@ -76,6 +81,12 @@ class FrameworkCore {
 };
 
 // one vehicle as the scenario describes it (model, pose, environment, sensors)
-std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& scenario, const VehicleConfig& vc);
+// the scenario's world with its vehicles' bodies (the scenario must have a
+// `world:` section); `shapes`, if given, receives each vehicle's collision
+// shape in scenario order. Throws ConfigError naming the file and the cause.
+std::shared_ptr<world::World> make_world(const Scenario& scenario, std::vector<sim::CollisionShape>* shapes = nullptr);
+// (`world`, optional: the vehicle's view of the synthetic world, which must outlive it)
+std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& scenario, const VehicleConfig& vc,
+                                           const sim::WorldQuery* world = nullptr);
 
 }  // namespace hilsim::runtime

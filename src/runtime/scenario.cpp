@@ -1,5 +1,7 @@
 #include "runtime/scenario.h"
 
+#include <filesystem>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -179,7 +181,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   }
   sc.environment = root["environment"];
   if (sc.environment.has("origin")) sc.environment["origin"].fail("the origin belongs in scenario.origin");
-  sc.world = root.get_string("world", "");
+  if (root.has("world")) {
+    sc.has_world = true;
+    sc.world = world::read_world_config(root["world"], std::filesystem::path(source_name).parent_path().string());
+  }
   sc.ground_stations = parse_endpoint_list(root["ground_stations"]);
   if (!root.has("ground_stations")) sc.ground_stations.push_back("udp:127.0.0.1:14550");
   sc.endpoints = parse_endpoint_list(root["endpoints"]);

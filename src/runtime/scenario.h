@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "world/world_config.h"
 
 namespace hilsim::runtime {
 
@@ -85,7 +86,10 @@ struct Scenario {
   std::vector<VehicleConfig> vehicles;
   std::vector<std::string> ground_stations;  // endpoint specs, default udp:127.0.0.1:14550
   std::vector<std::string> endpoints;  // extra router endpoints
-  std::string world;  // hilsim-world control address, empty = no world
+  // the synthetic world (src/world); without a `world:` section vehicles fly
+  // over a flat ground plane and touch nothing
+  bool has_world = false;
+  world::WorldConfig world;
 };
 
 // default simulator port for a link kind and PX4/ArduPilot instance

@@ -337,7 +337,37 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   }
 }
 
+void VehicleSession::attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape) {
+  coupling_ = std::make_unique<world::WorldCoupling>(std::move(view), shape, 1.0 / vehicle_->sim_rate_hz());
+  coupling_->before_step(vehicle_->time_ns());
+  coupling_->after_step(vehicle_->time_ns(), vehicle_->truth().state);
+}
+
 void VehicleSession::step_vehicle() {
+  if (coupling_) {
+    // moving objects where they are at the end of this step; the reaction
+    // found after the last step acts over this one (impact latency: one period)
+    sim::ExternalWrench w = coupling_->before_step(vehicle_->time_ns() + vehicle_->period_ns());
+    if (world_) {
+      reaction_in_.read(external_);
+      w.force_ned_n += external_.force_ned_n;
+      w.torque_body_n_m += external_.torque_body_n_m;
+    }
+    vehicle_->step(held_, w);
+    const TimeNs t0 = io::monotonic_now_ns();
+    const sim::RigidBodyState& st = vehicle_->truth().state;
+    const int n = coupling_->after_step(vehicle_->time_ns(), st);
+    if (n > 0) ++stats_.contact_steps;
+    const world::ContactReaction& r = coupling_->reaction();
+    for (int i = 0; i < r.event_count(); ++i) {
+      if (r.events()[i].begin) ++stats_.impacts;
+      if (!collision_events_.push(r.events()[i])) ++stats_.lost_events;
+    }
+    stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
+    if (world_)
+      pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
+    return;
+  }
   if (!world_) {
     vehicle_->step(held_);
     return;

@@ -39,6 +39,7 @@
 
 #include "common/mailbox.h"
 #include "common/relaxed_counter.h"
+#include "common/spsc_queue.h"
 #include "io/endpoint.h"
 #include "io/reactor.h"
 #include "mavlink/parser.h"
@@ -49,6 +50,8 @@
 #include "runtime/synthetic_environment.h"
 #include "runtime/timing_log.h"
 #include "sim/vehicle.h"
+#include "world/contact_reaction.h"
+#include "world/world.h"
 
 namespace hilsim::runtime {
 
@@ -80,6 +83,11 @@ struct SessionStats {
   RelaxedCounter send_failures;  // the link refused a sensor frame
   RelaxedCounter invalid_packets;  // servo packets that did not parse
   RelaxedCounter period_overruns;  // simulator-driven ticks that came late by > 1 period
+  // the in-process world (src/world)
+  RelaxedCounter contact_steps;  // steps that ended touching an obstacle
+  RelaxedCounter impacts;  // contact episodes begun
+  RelaxedCounter world_ns;  // CPU spent in world queries (collide + reaction), ns
+  RelaxedCounter lost_events;  // collision events the log queue had no room for
 };
 
 class VehicleSession {
@@ -107,6 +115,15 @@ class VehicleSession {
   const SessionStats& stats() const { return stats_; }
   const TimingLog& timing() const { return timing_; }
   router::QueueLink& router_link() { return router_link_; }
+  // the in-process world: this vehicle's view (the Vehicle was built with it as
+  // its WorldQuery); contacts are found after every step and their reaction
+  // acts over the next one
+  void attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape);
+  const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
+  // collision events for the log (read by the controlling thread)
+  bool pop_collision_event(world::CollisionEvent& out) { return collision_events_.try_pop(out); }
+  // the reaction acting over the next step
+  const world::WorldCoupling* world_coupling() const { return coupling_.get(); }
   // synthetic environment: the SE thread reads poses and writes reactions here
   void enable_world() { world_ = true; }
   Mailbox<PoseReport>& pose_out() { return pose_out_; }
@@ -165,6 +182,8 @@ class VehicleSession {
   Mailbox<PoseReport> pose_out_;
   Mailbox<sim::ExternalWrench> reaction_in_;
   sim::ExternalWrench external_;
+  std::unique_ptr<world::WorldCoupling> coupling_;
+  SpscQueue<world::CollisionEvent> collision_events_{256};
   // ArduPilot: the last JSON reply, re-sent for a repeated frame
   char json_reply_[1024]{};
   std::size_t json_reply_len_ = 0;

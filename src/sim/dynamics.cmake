@@ -7,7 +7,8 @@ list(APPEND SIM_SOURCES
   multirotor.cpp
   rover.cpp
   c_model.cpp
-  model_preset.cpp)
+  model_preset.cpp
+  collision_shape.cpp)
 list(APPEND SIM_TESTS
   test/dynamics_model_test.cpp
   test/rigid_body_test.cpp
@@ -15,5 +16,6 @@ list(APPEND SIM_TESTS
   test/multirotor_test.cpp
   test/rover_test.cpp
   test/model_preset_test.cpp
-  test/c_model_test.cpp)
+  test/c_model_test.cpp
+  test/collision_shape_test.cpp)
 # models/CMakeLists.txt gives sim_test the path of the example C model

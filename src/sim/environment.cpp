@@ -39,7 +39,7 @@ Vec3 Environment::magnetic_field_ned_gauss(const Vec3&) const { return field_ned
 
 EnvironmentSample Environment::sample(const Vec3& p_ned_m, TimeNs t_ns) {
   EnvironmentSample s;
-  s.ground_z_ned_m = world().ground_z_ned_m(p_ned_m.x(), p_ned_m.y());
+  s.ground_z_ned_m = world().ground_z_below_ned_m(p_ned_m);
   wind_.advance(t_ns, s.ground_z_ned_m - p_ned_m.z());
   s.wind_ned_m_s = wind_.wind_ned_m_s();
   s.gravity_ned_m_s2 = gravity_ned_m_s2(p_ned_m);

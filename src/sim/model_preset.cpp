@@ -84,7 +84,7 @@ std::string find_model_preset(const std::string& name_or_path, const std::vector
 
 MultirotorParams read_multirotor_params(const ConfigNode& root) {
   root.expect_keys({"type", "name", "description", "integrator", "mass_kg", "inertia_kg_m2", "inertia_products_kg_m2",
-                    "reference_density_kg_m3", "motor", "rotors", "drag", "ground_contact", "battery"});
+                    "reference_density_kg_m3", "motor", "rotors", "drag", "ground_contact", "battery", "collision"});
   MultirotorParams p;
   p.name = root.get_string("name", p.name);
   p.integrator = read_integrator(root);
@@ -178,7 +178,7 @@ MultirotorParams read_multirotor_params(const ConfigNode& root) {
 
 RoverParams read_rover_params(const ConfigNode& root) {
   root.expect_keys({"type", "name", "description", "track_width_m", "wheel_radius_m", "max_speed_m_s",
-                    "motor_time_constant_s", "ride_height_m"});
+                    "motor_time_constant_s", "ride_height_m", "collision"});
   RoverParams p;
   p.name = root.get_string("name", p.name);
   p.track_width_m = root.require_double("track_width_m", 0.01, 100.0);
@@ -190,7 +190,7 @@ RoverParams read_rover_params(const ConfigNode& root) {
 }
 
 CModelConfig read_c_model_config(const ConfigNode& root, const std::string& base_dir) {
-  root.expect_keys({"type", "name", "description", "library", "parameters"});
+  root.expect_keys({"type", "name", "description", "library", "parameters", "collision"});
   CModelConfig c;
   const std::string lib = root.required("library").as<std::string>();
   if (lib.empty()) root["library"].fail("expected a path to a shared library");

@@ -103,3 +103,38 @@ TEST(Scenario, HitlDefaultsAndPorts) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Scenario, WorldSectionIsReadAndItsErrorsNameThePlace) {
+  const Scenario sc = parse_scenario(
+      "vehicles:\n  - {name: a}\nworld:\n  file: obstacles.xml\n  objects:\n"
+      "    - {name: box1, shape: box, size_m: [1, 2, 3], position_ned_m: [4, 5, -1.5], tag: mine}\n"
+      "    - {name: car, shape: cylinder, radius_m: 1, height_m: 2,\n"
+      "       motion: {type: path, waypoints_ned_m: [[0, 0, -1], [5, 0, -1]], speed_m_s: 2}}\n",
+      "w.yaml");
+  ASSERT_TRUE(sc.has_world);
+  EXPECT_NE(sc.world.file.find("obstacles.xml"), std::string::npos);
+  ASSERT_EQ(sc.world.objects.size(), 2u);
+  EXPECT_EQ(sc.world.objects[0].tag, "mine");
+  EXPECT_EQ(sc.world.objects[1].motion.type, world::ObjectMotion::Type::kPath);
+  EXPECT_FALSE(parse_scenario("vehicles:\n  - {name: a}\n", "w.yaml").has_world);
+
+  std::string e = error_of("vehicles:\n  - {name: a}\nworld: {file: no_such_world.xml}\n");
+  EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("world file 'no_such_world.xml' not found"), std::string::npos) << e;
+
+  e = error_of("vehicles:\n  - {name: a}\nworld:\n  objects:\n    - {name: t, shape: torus}\n");
+  EXPECT_NE(e.find("bad.yaml:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("world.objects[0].shape"), std::string::npos) << e;
+
+  e = error_of("vehicles:\n  - {name: a}\nworld:\n  sounds:\n    - {name: s, attached_to: ghost}\n");
+  EXPECT_NE(e.find("no object named 'ghost'"), std::string::npos) << e;
+
+  e = error_of("vehicles:\n  - {name: a}\nworld:\n  objects:\n    - {name: b, shape: box}\n");
+  EXPECT_NE(e.find("size_m"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
