@@ -89,7 +89,12 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     try {
       std::unique_ptr<world::VehicleWorld> view = world_ ? world_->make_view(sessions_.size()) : nullptr;
       sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc, view.get()), vo));
-      if (view) sessions_.back()->attach_world(std::move(view), shapes[sessions_.size() - 1]);
+      if (view) {
+        world::WorldSensorsConfig wsc = world::read_world_sensors_config(vc.world_sensors, scenario_.sim_rate_hz);
+        if (!vc.world_sensors.has("seed"))
+          wsc.seed = Rng::derive_seed(scenario_.seed, 1000 + static_cast<std::uint64_t>(vc.instance));
+        sessions_.back()->attach_world(std::move(view), shapes[sessions_.size() - 1], wsc);
+      }
     } catch (const ConfigError& e) {
       throw ConfigError(scenario_.file + ": vehicle '" + vc.name + "': " + e.what());
     } catch (const std::invalid_argument& e) {

@@ -196,8 +196,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   std::set<int> sysids, ports;
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const ConfigNode v = vehicles[i];
-    v.expect_keys(
-        {"name", "model", "pose", "sync", "link", "sensors", "count", "formation", "instance", "sysid", "companion"});
+    v.expect_keys({"name", "model", "pose", "sync", "link", "sensors", "world_sensors", "count", "formation",
+                   "instance", "sysid", "companion"});
     const int count = static_cast<int>(v.get_int("count", 1, 1, 1000));
     const std::string base_name = v.get_string("name", "vehicle" + std::to_string(next_instance));
     const Pose base_pose = parse_pose(v["pose"]);
@@ -216,6 +216,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       else if (count > 1)
         vc.link.port += k;  // explicit base port: one per member
       vc.sensors = v["sensors"];
+      vc.world_sensors = v["world_sensors"];
+      if (vc.world_sensors.defined() && !root.has("world"))
+        v["world_sensors"].fail("world sensors need a world: add a 'world:' section");
       vc.companion = v.get_string("companion", "udp:127.0.0.1:" + std::to_string(14540 + vc.instance));
       if (vc.sysid > 255) v.fail("fleet numbering runs past system id 255");
       if (!names.insert(vc.name).second) v.fail("duplicate vehicle name '" + vc.name + "'");

@@ -67,6 +67,7 @@ struct VehicleConfig {
   std::optional<SyncMode> sync;  // overrides the scenario's
   AutopilotLink link;
   ConfigNode sensors;  // overrides, read by the sensor config loader
+  ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
   std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
 };
 

@@ -43,7 +43,8 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
       vehicle_(std::move(vehicle)),
       publisher_(static_cast<std::uint8_t>(config.sysid)),
       router_link_(config.name, 1024),
-      timing_(options.timing_rows) {
+      timing_(options.timing_rows),
+      world_messages_(static_cast<std::uint8_t>(config.sysid)) {
   // one exchange = sim steps until the IMU's next sample
   const double imu_rate = vehicle_->sensor_suite().config().imu.rate_hz;
   exchange_period_ns_ = period_ns(imu_rate > 0 ? imu_rate : vehicle_->sim_rate_hz());
@@ -337,10 +338,62 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   }
 }
 
-void VehicleSession::attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape) {
+void VehicleSession::attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape,
+                                  const world::WorldSensorsConfig& sensors) {
   coupling_ = std::make_unique<world::WorldCoupling>(std::move(view), shape, 1.0 / vehicle_->sim_rate_hz());
   coupling_->before_step(vehicle_->time_ns());
   coupling_->after_step(vehicle_->time_ns(), vehicle_->truth().state);
+  const world::World& w = coupling_->view().world();
+  world_sensors_ = std::make_unique<world::WorldSensors>(sensors, vehicle_->sim_rate_hz(), w);
+  // names built once: nothing is formatted on the sim thread but collision texts
+  for (const world::SoundSpec& snd : w.config().sounds) sound_names_.push_back(("snd_" + snd.name).substr(0, 10));
+  for (const world::AreaSpec& a : w.config().areas) {
+    area_names_.push_back(("area_" + a.name).substr(0, 10));
+    area_texts_[0].push_back("area '" + a.name + "': left");
+    area_texts_[1].push_back("area '" + a.name + "': entered");
+  }
+}
+
+void VehicleSession::post_to_router(const mavlink::Frame& f) {
+  // only where hilsim routes the vehicle's MAVLink: a PX4 SITL serves its own
+  // links, and a ground station must not take hilsim for the vehicle
+  if (!config_.link.route_mavlink) {
+    ++stats_.not_routed;
+    return;
+  }
+  if (router_link_.post(f, io::monotonic_now_ns())) ++stats_.world_messages;
+}
+
+void VehicleSession::emit_world_sensors(const sim::RigidBodyState& x) {
+  const world::WorldSensorOutputs& o =
+      world_sensors_->update(vehicle_->step_index(), vehicle_->time_ns(), x, coupling_->view());
+  const std::uint64_t t_us = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
+  const world::WorldSensorsConfig& c = world_sensors_->config();
+  for (std::size_t i = 0; i < c.ranges.size(); ++i) {
+    if (!o.ranges[i].updated) continue;
+    const mavlink::Frame f = world_messages_.range(static_cast<int>(i), c.ranges[i], o.ranges[i], t_us);
+    post_to_router(f);
+    // the autopilot's simulator interface takes DISTANCE_SENSOR too (PX4 collision prevention)
+    if (config_.link.kind != LinkKind::kArduPilotJson) send_frame(f);
+  }
+  if (o.lidar_updated) post_to_router(world_messages_.obstacle_distance(c.lidar, o, t_us));
+  if (o.microphone_updated)
+    for (std::size_t i = 0; i < sound_names_.size() && i < o.sound_w_m2.size(); ++i)
+      post_to_router(world_messages_.named_float(sound_names_[i], o.sound_w_m2[i], t_us));
+  if (o.areas_updated && (o.entered | o.left) != 0) {
+    for (std::size_t i = 0; i < area_names_.size() && i < 32; ++i) {
+      const std::uint32_t bit = 1u << i;
+      if (((o.entered | o.left) & bit) == 0) continue;
+      const bool in = (o.inside & bit) != 0;
+      post_to_router(world_messages_.named_int(area_names_[i], in ? 1 : 0, t_us));
+      post_to_router(world_messages_.status_text(6, area_texts_[in ? 1 : 0][i].c_str()));  // MAV_SEVERITY_INFO
+    }
+  }
+  if (o.detector_updated) {
+    static const std::string kDist = "det_dist", kStrength = "det_str";
+    post_to_router(world_messages_.named_float(kDist, o.detected ? o.detector_distance_m : -1.0, t_us));
+    post_to_router(world_messages_.named_float(kStrength, o.detector_strength, t_us));
+  }
 }
 
 void VehicleSession::step_vehicle() {
@@ -360,9 +413,20 @@ void VehicleSession::step_vehicle() {
     if (n > 0) ++stats_.contact_steps;
     const world::ContactReaction& r = coupling_->reaction();
     for (int i = 0; i < r.event_count(); ++i) {
-      if (r.events()[i].begin) ++stats_.impacts;
-      if (!collision_events_.push(r.events()[i])) ++stats_.lost_events;
+      const world::CollisionEvent& ev = r.events()[i];
+      if (!collision_events_.push(ev)) ++stats_.lost_events;
+      if (!ev.begin) continue;
+      ++stats_.impacts;
+      // the ground station hears of a hit, at most once a second of sim time
+      if (last_collision_text_ns_ < 0 || ev.sim_time_ns - last_collision_text_ns_ >= kNsPerS) {
+        last_collision_text_ns_ = ev.sim_time_ns;
+        char text[51];
+        std::snprintf(text, sizeof text, "collision: hit '%s' at %.1f m/s",
+                      coupling_->view().world().geom_name(ev.obstacle_geom).c_str(), ev.approach_speed_m_s);
+        post_to_router(world_messages_.status_text(4, text));  // MAV_SEVERITY_WARNING
+      }
     }
+    if (world_sensors_->any()) emit_world_sensors(st);
     stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});

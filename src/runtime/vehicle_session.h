@@ -49,6 +49,7 @@
 #include "runtime/scenario.h"
 #include "runtime/synthetic_environment.h"
 #include "runtime/timing_log.h"
+#include "runtime/world_messages.h"
 #include "sim/vehicle.h"
 #include "world/contact_reaction.h"
 #include "world/world.h"
@@ -88,6 +89,7 @@ struct SessionStats {
   RelaxedCounter impacts;  // contact episodes begun
   RelaxedCounter world_ns;  // CPU spent in world queries (collide + reaction), ns
   RelaxedCounter lost_events;  // collision events the log queue had no room for
+  RelaxedCounter world_messages;  // world sensor and collision MAVLink messages sent
 };
 
 class VehicleSession {
@@ -118,7 +120,11 @@ class VehicleSession {
   // the in-process world: this vehicle's view (the Vehicle was built with it as
   // its WorldQuery); contacts are found after every step and their reaction
   // acts over the next one
-  void attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape);
+  // world sensors (if any) sample it on their steps and go out as MAVLink
+  // (runtime/world_messages.h) to the router, range beams also to the autopilot
+  void attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape,
+                    const world::WorldSensorsConfig& sensors = {});
+  const world::WorldSensors* world_sensors() const { return world_sensors_.get(); }
   const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
   // collision events for the log (read by the controlling thread)
   bool pop_collision_event(world::CollisionEvent& out) { return collision_events_.try_pop(out); }
@@ -183,6 +189,12 @@ class VehicleSession {
   Mailbox<sim::ExternalWrench> reaction_in_;
   sim::ExternalWrench external_;
   std::unique_ptr<world::WorldCoupling> coupling_;
+  std::unique_ptr<world::WorldSensors> world_sensors_;
+  WorldMessages world_messages_;
+  std::vector<std::string> sound_names_, area_names_, area_texts_[2];
+  TimeNs last_collision_text_ns_ = -1;
+  void emit_world_sensors(const sim::RigidBodyState& x);
+  void post_to_router(const mavlink::Frame& f);
   SpscQueue<world::CollisionEvent> collision_events_{256};
   // ArduPilot: the last JSON reply, re-sent for a repeated frame
   char json_reply_[1024]{};

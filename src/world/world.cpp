@@ -206,6 +206,8 @@ World::World(const WorldConfig& config, const std::vector<VehicleEntry>& vehicle
     if ((model_->geom_contype[g] & 1) == 0 && (model_->geom_conaffinity[g] & 1) == 0) continue;
     obstacles_.push_back(g);
   }
+  for (int g = 0; g < model_->ngeom; ++g) geom_names_.push_back(geom_label(g));
+  geom_names_.push_back("nothing");
   // the tallest static or moving thing, plus room for what moves or is driven
   double top_up = 0.0;
   for (int g = 0; g < model_->ngeom; ++g) {
@@ -243,6 +245,11 @@ int World::object_index(const std::string& name) const {
   for (std::size_t i = 0; i < objects_.size(); ++i)
     if (objects_[i].spec.name == name) return static_cast<int>(i);
   return -1;
+}
+
+const std::string& World::geom_name(int geom) const {
+  if (geom < 0 || geom >= model_->ngeom) return geom_names_.back();
+  return geom_names_[static_cast<std::size_t>(geom)];
 }
 
 std::string World::geom_label(int geom) const {

@@ -99,6 +99,8 @@ class World {
   std::size_t obstacle_count() const { return obstacles_.size(); }
   // a name for a geom: the object, the geom's or its body's name, or "geom N"
   std::string geom_label(int geom) const;
+  // the same, precomputed (no allocation; for real-time threads)
+  const std::string& geom_name(int geom) const;
 
   // pose of object `i` at sim time t, in NED (motion, driven pose or static)
   PoseStamp object_pose(std::size_t i, TimeNs t_ns) const;
@@ -137,6 +139,7 @@ class World {
   std::vector<int> obstacles_;  // geom ids
   std::vector<int> object_of_geom_;  // per geom: object index or -1
   std::vector<int> vehicle_of_geom_;  // per geom: vehicle index or -1
+  std::vector<std::string> geom_names_;  // per geom, then "nothing"
   double top_z_ned_m_ = -100.0;  // above everything: where downward rays for the ground start
   std::unique_ptr<SeqLock<PoseStamp>[]> driven_;
   std::unique_ptr<SeqLock<PoseStamp>[]> board_;

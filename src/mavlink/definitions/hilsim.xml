@@ -467,6 +467,18 @@
       <field type="uint8_t" name="vtol_state" enum="MAV_VTOL_STATE">VTOL state.</field>
       <field type="uint8_t" name="landed_state" enum="MAV_LANDED_STATE">Landed state.</field>
     </message>
+    <message id="251" name="NAMED_VALUE_FLOAT">
+      <description>A named float value (e.g. a world sensor reading).</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="char[10]" name="name">Name of the value.</field>
+      <field type="float" name="value">Value.</field>
+    </message>
+    <message id="252" name="NAMED_VALUE_INT">
+      <description>A named integer value (e.g. an area trigger's state).</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="char[10]" name="name">Name of the value.</field>
+      <field type="int32_t" name="value">Value.</field>
+    </message>
     <message id="253" name="STATUSTEXT">
       <description>Human-readable status message.</description>
       <field type="uint8_t" name="severity" enum="MAV_SEVERITY">Severity.</field>
@@ -511,6 +523,19 @@
       <extensions/>
       <field type="uint8_t" name="encoding" enum="VIDEO_STREAM_ENCODING">Encoding.</field>
       <field type="uint8_t" name="camera_device_id">Camera id behind an autopilot (1-6), 0 for a MAVLink camera.</field>
+    </message>
+    <message id="330" name="OBSTACLE_DISTANCE">
+      <description>Obstacle distances around the vehicle, in sectors of a circle.</description>
+      <field type="uint64_t" name="time_usec" units="us">Timestamp.</field>
+      <field type="uint8_t" name="sensor_type" enum="MAV_DISTANCE_SENSOR">Sensor technology.</field>
+      <field type="uint16_t[72]" name="distances" units="cm">Distance per sector; max_distance + 1: nothing there; UINT16_MAX: unknown or unused.</field>
+      <field type="uint8_t" name="increment" units="deg">Sector width, integer degrees (0: see increment_f).</field>
+      <field type="uint16_t" name="min_distance" units="cm">Shortest measurable distance.</field>
+      <field type="uint16_t" name="max_distance" units="cm">Longest measurable distance.</field>
+      <extensions/>
+      <field type="float" name="increment_f" units="deg">Sector width, precise; used when non-zero.</field>
+      <field type="float" name="angle_offset" units="deg">Angle of the first sector's centre from the frame's forward axis, positive clockwise.</field>
+      <field type="uint8_t" name="frame" enum="MAV_FRAME">Frame of the angles: MAV_FRAME_BODY_FRD or MAV_FRAME_LOCAL_NED.</field>
     </message>
   </messages>
 </mavlink>

@@ -17,11 +17,11 @@ namespace {
 
 using namespace hilsim::mavlink::testing;
 
-TEST(Messages, AllFortyRequestedMessagesAreTyped) {
+TEST(Messages, AllRequestedMessagesAreTyped) {
   std::set<std::string> names;
   for_each_message_type([&](auto tag) { names.insert(decltype(tag)::type::kName); });
-  EXPECT_EQ(names.size(), 40u);
-  EXPECT_EQ(kTypedMessageCount, 40u);
+  EXPECT_EQ(names.size(), 43u);
+  EXPECT_EQ(kTypedMessageCount, 43u);
   for (const char* n : {"HEARTBEAT",
                         "SYS_STATUS",
                         "SYSTEM_TIME",
@@ -31,6 +31,9 @@ TEST(Messages, AllFortyRequestedMessagesAreTyped) {
                         "HIL_ACTUATOR_CONTROLS",
                         "HIL_OPTICAL_FLOW",
                         "DISTANCE_SENSOR",
+                        "OBSTACLE_DISTANCE",
+                        "NAMED_VALUE_FLOAT",
+                        "NAMED_VALUE_INT",
                         "COMMAND_LONG",
                         "COMMAND_INT",
                         "COMMAND_ACK",
