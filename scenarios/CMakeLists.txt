@@ -19,7 +19,15 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   # a mission at 3 m that runs into wall_east: the hit is logged with the wall's name and normal
   add_test(NAME world.mission_into_a_wall_is_logged
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_collision_test.sh ${PROJECT_BINARY_DIR} 24554 24590)
+  # the same two with the world in a hilsim-world process (world protocol on loopback)
+  add_test(NAME mission.obstacles_world_three_vehicles_remote
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 3 24556 24600 obstacles.xml)
+  set_tests_properties(mission.obstacles_world_three_vehicles_remote PROPERTIES ENVIRONMENT REMOTE=24720)
+  add_test(NAME world.mission_into_a_wall_is_logged_remote
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_collision_test.sh ${PROJECT_BINARY_DIR} 24558 24610)
+  set_tests_properties(world.mission_into_a_wall_is_logged_remote PROPERTIES ENVIRONMENT REMOTE=24721)
   set_tests_properties(mission.obstacles_world_three_vehicles world.mission_into_a_wall_is_logged
+                       mission.obstacles_world_three_vehicles_remote world.mission_into_a_wall_is_logged_remote
                        PROPERTIES LABELS "mission;world" TIMEOUT 200)
 endif()
 

@@ -4,10 +4,12 @@
 # mission to each through hilsim's Data Router, flying it, landing and
 # disarming, every waypoint reached within 1 m (mission_gcs.js exits 0 only then).
 # With WORLD (a world file, e.g. obstacles.xml) the vehicles fly in that
-# world, in-process, and the run must also end without a single collision.
-#   scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT [WORLD]
+# world, in-process, and the run must also end without a single collision;
+# with REMOTE=PORT too, the world is served by a hilsim-world process on
+# that control port instead.
+#   [REMOTE=PORT] scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT [WORLD]
 set -uo pipefail
-build=$1 n=$2 gcs_port=$3 base=$4 world=${5:-}
+build=$1 n=$2 gcs_port=$3 base=$4 world=${5:-} remote=${REMOTE:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 pids=()
@@ -21,12 +23,19 @@ vehicles:
      link: {kind: px4-sitl, port: $base, timeout_s: 2.0, route_mavlink: true}}
 ground_stations: [udp:127.0.0.1:$gcs_port]
 YAML
-[ -n "$world" ] && echo "world: {file: $world}" >> "$work/scenario.yaml"
+if [ -n "$world" ] && [ -n "$remote" ]; then
+  "$build/apps/hilsim-world" --listen "127.0.0.1:$remote" "$world" > "$work/world.txt" 2> "$work/world.log" &
+  pids+=("$!")
+  echo "world: {address: 127.0.0.1:$remote}" >> "$work/scenario.yaml"
+elif [ -n "$world" ]; then
+  echo "world: {file: $world}" >> "$work/scenario.yaml"
+fi
 node "$root/tools/gcs/mission_gcs.js" --port "$gcs_port" --vehicles "$(seq -s, 1 "$n")" --timeout 150 \
   > "$work/gcs.jsonl" 2> "$work/gcs.log" &
 gcs=$!
 "$build/apps/hilsim" run "$work/scenario.yaml" --quiet > "$work/core.txt" 2> "$work/core.log" &
-pids+=("$!")
+core=$!
+pids+=("$core")
 for ((i = 0; i < n; i++)); do
   "$build/apps/hilsim-autopilot" -i "$i" --hil "tcp:127.0.0.1:$((base + i))" --gcs none --offboard none \
     --params none --quiet 2> "$work/ap$i.log" &
@@ -36,10 +45,10 @@ wait "$gcs"
 status=$?
 cat "$work/gcs.jsonl"
 if [ -n "$world" ] && [ "$status" -eq 0 ]; then
-  kill -INT "${pids[0]}" 2>/dev/null
-  wait "${pids[0]}" 2>/dev/null
-  grep -E "world:|impacts" "$work/core.txt"
-  if ! grep -q "world: " "$work/core.txt"; then echo "no world in the core's summary"; status=1; fi
+  kill -INT "$core" 2>/dev/null
+  wait "$core" 2>/dev/null
+  grep -E "world|impacts" "$work/core.txt"
+  if ! grep -q "impacts 0" "$work/core.txt"; then echo "no world in the core's summary"; status=1; fi
   if grep -E "impacts [1-9]" "$work/core.txt"; then echo "a vehicle hit something"; status=1; fi
   grep "collision:" "$work/core.log" | head -5
 fi

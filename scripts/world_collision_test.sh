@@ -4,9 +4,10 @@
 # origin; its last leg runs west along N = 0 into wall_east (4 m high at
 # E = 20 m). The core must log the hit, with the wall's name and a normal
 # pointing east (the wall pushes the vehicle back the way it came).
-#   scripts/world_collision_test.sh BUILD_DIR GCS_PORT PORT
+# With REMOTE=PORT the world is a hilsim-world process on that control port.
+#   [REMOTE=PORT] scripts/world_collision_test.sh BUILD_DIR GCS_PORT PORT
 set -uo pipefail
-build=$1 gcs_port=$2 port=$3
+build=$1 gcs_port=$2 port=$3 remote=${REMOTE:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 pids=()
@@ -18,8 +19,14 @@ vehicles:
   - {name: uav, model: x500, pose: {north_m: 0, east_m: 16}, companion: none,
      link: {kind: px4-sitl, port: $port, timeout_s: 2.0, route_mavlink: true}}
 ground_stations: [udp:127.0.0.1:$gcs_port]
-world: {file: obstacles.xml}
 YAML
+if [ -n "$remote" ]; then
+  "$build/apps/hilsim-world" --listen "127.0.0.1:$remote" obstacles.xml > "$work/world.txt" 2> "$work/world.log" &
+  pids+=("$!")
+  echo "world: {address: 127.0.0.1:$remote}" >> "$work/scenario.yaml"
+else
+  echo "world: {file: obstacles.xml}" >> "$work/scenario.yaml"
+fi
 node "$root/tools/gcs/mission_gcs.js" --port "$gcs_port" --vehicles 1 --alt 3 --timeout 100 \
   > "$work/gcs.jsonl" 2> "$work/gcs.log" &
 pids+=("$!")

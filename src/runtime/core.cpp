@@ -79,7 +79,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   const bool realtime = options_.realtime.value_or(scenario_.realtime);
 
   std::vector<sim::CollisionShape> shapes;
-  if (scenario_.has_world) world_ = make_world(scenario_, &shapes);
+  const bool remote_world = scenario_.has_world && !scenario_.world.address.empty();
+  if (scenario_.has_world && !remote_world) world_ = make_world(scenario_, &shapes);
 
   for (const VehicleConfig& vc : scenario_.vehicles) {
     SessionOptions vo = so;
@@ -88,7 +89,29 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     if (vc.link.kind == LinkKind::kArduPilotJson) vo.sync = SyncMode::kBoardDriven;
     try {
       std::unique_ptr<world::VehicleWorld> view = world_ ? world_->make_view(sessions_.size()) : nullptr;
-      sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc, view.get()), vo));
+      std::unique_ptr<RemoteWorldLink> remote;
+      if (remote_world) {
+        world::proto::CreateVehicle req;
+        req.name = vc.name;
+        req.model = vc.model;
+        req.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
+        req.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+        if (vc.world_sensors.defined()) {
+          YAML::Emitter e;
+          e << vc.world_sensors.yaml();
+          req.world_sensors_yaml = e.c_str();
+        }
+        try {
+          remote = connect_vehicle(scenario_.world.address, req);
+        } catch (const std::runtime_error& e) {
+          throw ConfigError(scenario_.file + ": vehicle '" + vc.name + "': " + e.what());
+        }
+      }
+      const sim::WorldQuery* query = view ? static_cast<const sim::WorldQuery*>(view.get()) : remote.get();
+      sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc, query), vo));
+      if (remote)
+        sessions_.back()->attach_remote_world(
+            std::move(remote), world::read_world_sensors_config(vc.world_sensors, scenario_.sim_rate_hz));
       if (view) {
         world::WorldSensorsConfig wsc = world::read_world_sensors_config(vc.world_sensors, scenario_.sim_rate_hz);
         if (!vc.world_sensors.has("seed"))
@@ -206,7 +229,9 @@ void FrameworkCore::drain_collision_events() {
   for (const auto& s : sessions_) {
     while (s->pop_collision_event(ev)) {
       if (options_.quiet) continue;
-      const std::string what = world_ ? world_->geom_label(ev.obstacle_geom) : std::string("?");
+      const std::string what = ev.obstacle[0] != 0 ? std::string(ev.obstacle.data())
+                               : world_            ? world_->geom_label(ev.obstacle_geom)
+                                                   : std::string("?");
       if (ev.begin)
         std::fprintf(stderr,
                      "hilsim: [%s] collision: hit '%s' at sim t=%.3f s, %.2f m/s, normal NED (%.2f, %.2f, %.2f)\n",
@@ -263,16 +288,28 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                  static_cast<unsigned long long>(st.stale_actuators), static_cast<unsigned long long>(st.to_router),
                  static_cast<unsigned long long>(st.from_router));
   }
-  if (world_) {
-    std::fprintf(out, "  world: %s, %zu obstacle geoms, %zu objects\n",
-                 scenario_.world.file.empty() ? "flat floor" : scenario_.world.file.c_str(), world_->obstacle_count(),
-                 world_->object_count());
+  if (scenario_.has_world) {
+    if (world_)
+      std::fprintf(out, "  world: %s, %zu obstacle geoms, %zu objects\n",
+                   scenario_.world.file.empty() ? "flat floor" : scenario_.world.file.c_str(), world_->obstacle_count(),
+                   world_->object_count());
+    else
+      std::fprintf(out, "  world: hilsim-world at %s\n", scenario_.world.address.c_str());
     for (const auto& s : sessions_) {
       const SessionStats& st = s->stats();
       const double steps = static_cast<double>(s->vehicle().step_index());
-      std::fprintf(out, "  %-12s impacts %llu, steps in contact %llu, world %.2f us/step\n", s->name().c_str(),
+      std::fprintf(out, "  %-12s impacts %llu, steps in contact %llu, world %.2f us/step", s->name().c_str(),
                    static_cast<unsigned long long>(st.impacts), static_cast<unsigned long long>(st.contact_steps),
                    steps > 0 ? static_cast<double>(st.world_ns) / steps / 1000.0 : 0.0);
+      if (const RemoteWorldLink* r = s->remote_world()) {
+        const RemoteWorldStats& rs = r->stats();
+        const double n = static_cast<double>(rs.reactions);
+        std::fprintf(out, " (round trip %.1f us, server %.2f us, %llu timeouts, %llu rejected)",
+                     n > 0 ? static_cast<double>(rs.round_trip_ns_total) / n / 1000.0 : 0.0,
+                     n > 0 ? static_cast<double>(rs.server_ns_total) / n / 1000.0 : 0.0,
+                     static_cast<unsigned long long>(rs.timeouts), static_cast<unsigned long long>(rs.rejected));
+      }
+      std::fprintf(out, "\n");
     }
   }
   for (const auto& sh : shards_)

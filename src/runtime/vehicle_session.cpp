@@ -1,5 +1,7 @@
 #include "runtime/vehicle_session.h"
 
+#include <cstring>
+
 #include "mavlink/enums.h"
 
 #include <cmath>
@@ -365,10 +367,39 @@ void VehicleSession::post_to_router(const mavlink::Frame& f) {
 }
 
 void VehicleSession::emit_world_sensors(const sim::RigidBodyState& x) {
-  const world::WorldSensorOutputs& o =
-      world_sensors_->update(vehicle_->step_index(), vehicle_->time_ns(), x, coupling_->view());
-  const std::uint64_t t_us = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
-  const world::WorldSensorsConfig& c = world_sensors_->config();
+  emit_world_outputs(world_sensors_->config(),
+                     world_sensors_->update(vehicle_->step_index(), vehicle_->time_ns(), x, coupling_->view()));
+}
+
+void VehicleSession::attach_remote_world(std::unique_ptr<RemoteWorldLink> link,
+                                         const world::WorldSensorsConfig& sensors) {
+  remote_ = std::move(link);
+  remote_sensors_ = sensors;
+  // the server's sound and area names are its own: numbered here
+  for (std::size_t i = 0; i < world::WorldSensorOutputs::kMaxSounds; ++i)
+    sound_names_.push_back("snd_" + std::to_string(i));
+  for (std::size_t i = 0; i < world::WorldSensorOutputs::kMaxAreas; ++i) {
+    area_names_.push_back("area_" + std::to_string(i));
+    area_texts_[0].push_back("area " + std::to_string(i) + ": left");
+    area_texts_[1].push_back("area " + std::to_string(i) + ": entered");
+  }
+}
+
+void VehicleSession::note_collision(const world::CollisionEvent& ev) {
+  if (!collision_events_.push(ev)) ++stats_.lost_events;
+  if (!ev.begin) return;
+  ++stats_.impacts;
+  // the ground station hears of a hit, at most once a second of sim time
+  if (last_collision_text_ns_ < 0 || ev.sim_time_ns - last_collision_text_ns_ >= kNsPerS) {
+    last_collision_text_ns_ = ev.sim_time_ns;
+    char text[128];  // STATUSTEXT keeps the first 50 bytes
+    std::snprintf(text, sizeof text, "collision: hit '%s' %.1f m/s", ev.obstacle.data(), ev.approach_speed_m_s);
+    post_to_router(world_messages_.status_text(4, text));  // MAV_SEVERITY_WARNING
+  }
+}
+
+void VehicleSession::emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o) {
+  const std::uint64_t t_us = static_cast<std::uint64_t>(o.t_ns / kNsPerUs);
   for (std::size_t i = 0; i < c.ranges.size(); ++i) {
     if (!o.ranges[i].updated) continue;
     const mavlink::Frame f = world_messages_.range(static_cast<int>(i), c.ranges[i], o.ranges[i], t_us);
@@ -397,6 +428,18 @@ void VehicleSession::emit_world_sensors(const sim::RigidBodyState& x) {
 }
 
 void VehicleSession::step_vehicle() {
+  if (remote_) {
+    vehicle_->step(held_, remote_->wrench());
+    const TimeNs t0 = io::monotonic_now_ns();
+    const sim::RigidBodyState& st = vehicle_->truth().state;
+    // lockstep waits for the world's answer to this pose: no wall-clock dependence
+    remote_->exchange(vehicle_->time_ns(), st, options_.sync == SyncMode::kLockstep);
+    if (remote_->contacts() > 0) ++stats_.contact_steps;
+    for (int i = 0; i < remote_->event_count(); ++i) note_collision(remote_->event(i));
+    if (remote_->sensors_updated()) emit_world_outputs(remote_sensors_, remote_->sensors());
+    stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
+    return;
+  }
   if (coupling_) {
     // moving objects where they are at the end of this step; the reaction
     // found after the last step acts over this one (impact latency: one period)
@@ -413,18 +456,10 @@ void VehicleSession::step_vehicle() {
     if (n > 0) ++stats_.contact_steps;
     const world::ContactReaction& r = coupling_->reaction();
     for (int i = 0; i < r.event_count(); ++i) {
-      const world::CollisionEvent& ev = r.events()[i];
-      if (!collision_events_.push(ev)) ++stats_.lost_events;
-      if (!ev.begin) continue;
-      ++stats_.impacts;
-      // the ground station hears of a hit, at most once a second of sim time
-      if (last_collision_text_ns_ < 0 || ev.sim_time_ns - last_collision_text_ns_ >= kNsPerS) {
-        last_collision_text_ns_ = ev.sim_time_ns;
-        char text[51];
-        std::snprintf(text, sizeof text, "collision: hit '%s' at %.1f m/s",
-                      coupling_->view().world().geom_name(ev.obstacle_geom).c_str(), ev.approach_speed_m_s);
-        post_to_router(world_messages_.status_text(4, text));  // MAV_SEVERITY_WARNING
-      }
+      world::CollisionEvent ev = r.events()[i];
+      const std::string& name = coupling_->view().world().geom_name(ev.obstacle_geom);
+      std::memcpy(ev.obstacle.data(), name.data(), std::min(name.size(), ev.obstacle.size() - 1));
+      note_collision(ev);
     }
     if (world_sensors_->any()) emit_world_sensors(st);
     stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);

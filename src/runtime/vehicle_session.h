@@ -46,6 +46,7 @@
 #include "router/queue_link.h"
 #include "runtime/ardupilot_json.h"
 #include "runtime/hil_messages.h"
+#include "runtime/remote_world.h"
 #include "runtime/scenario.h"
 #include "runtime/synthetic_environment.h"
 #include "runtime/timing_log.h"
@@ -125,6 +126,10 @@ class VehicleSession {
   void attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape,
                     const world::WorldSensorsConfig& sensors = {});
   const world::WorldSensors* world_sensors() const { return world_sensors_.get(); }
+  // a world served by hilsim-world: the Vehicle was built with `link` as its
+  // WorldQuery; poses go out after every step, in lockstep waiting for the answer
+  void attach_remote_world(std::unique_ptr<RemoteWorldLink> link, const world::WorldSensorsConfig& sensors = {});
+  const RemoteWorldLink* remote_world() const { return remote_.get(); }
   const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
   // collision events for the log (read by the controlling thread)
   bool pop_collision_event(world::CollisionEvent& out) { return collision_events_.try_pop(out); }
@@ -194,6 +199,10 @@ class VehicleSession {
   std::vector<std::string> sound_names_, area_names_, area_texts_[2];
   TimeNs last_collision_text_ns_ = -1;
   void emit_world_sensors(const sim::RigidBodyState& x);
+  void emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o);
+  void note_collision(const world::CollisionEvent& ev);
+  std::unique_ptr<RemoteWorldLink> remote_;
+  world::WorldSensorsConfig remote_sensors_;
   void post_to_router(const mavlink::Frame& f);
   SpscQueue<world::CollisionEvent> collision_events_{256};
   // ArduPilot: the last JSON reply, re-sent for a repeated frame

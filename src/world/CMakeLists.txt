@@ -8,9 +8,20 @@ add_library(hilsim_mujoco INTERFACE)
 target_link_libraries(hilsim_mujoco INTERFACE ${HILSIM_MUJOCO_LIBRARY})
 target_include_directories(hilsim_mujoco SYSTEM INTERFACE ${HILSIM_MUJOCO_INCLUDE})
 hilsim_library(world
-  SOURCES world_config.cpp world.cpp contact_reaction.cpp world_sensors.cpp
+  SOURCES world_config.cpp world.cpp contact_reaction.cpp world_sensors.cpp protocol.cpp
   DEPS hilsim::sim hilsim::math hilsim::common
   PRIVATE_DEPS hilsim_mujoco)
 hilsim_tests(world
-  SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp
+  SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp test/protocol_test.cpp
   DEPS hilsim::world hilsim_mujoco)
+if(HILSIM_BUILD_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_compile_options(hilsim_world PRIVATE -fsanitize=fuzzer-no-link)
+    add_executable(world_protocol_fuzz fuzz/protocol_fuzz.cpp)
+    target_compile_options(world_protocol_fuzz PRIVATE -fsanitize=fuzzer,address)
+    target_link_options(world_protocol_fuzz PRIVATE -fsanitize=fuzzer,address)
+    target_link_libraries(world_protocol_fuzz PRIVATE hilsim::world hilsim_warnings)
+  else()
+    message(STATUS "world: HILSIM_BUILD_FUZZ needs clang; skipping world_protocol_fuzz")
+  endif()
+endif()

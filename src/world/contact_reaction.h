@@ -16,6 +16,7 @@
 //
 // Thread safety: none; one per vehicle, on its sim thread.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -34,6 +35,7 @@ struct CollisionEvent {
   Vec3 normal_ned = Vec3::Zero();  // at the first contact
   double approach_speed_m_s = 0;  // at the first contact (>= 0)
   double impulse_n_s = 0;  // end events: the normal impulse over the episode
+  std::array<char, 32> obstacle{};  // its name, when known (filled by whoever reports it)
 };
 
 class ContactReaction {

@@ -143,8 +143,16 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
   WorldConfig c;
   if (!node.defined()) return c;
   if (!node.is_map()) node.fail("expected a map (file, objects, terrain, sounds, areas, vehicle_collisions)");
-  node.expect_keys({"file", "vehicle_collisions", "terrain", "objects", "sounds", "areas"});
+  node.expect_keys({"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas"});
   c.where = node.where();
+  if (node.has("address")) {
+    c.address = node.get_string("address", "");
+    if (c.address.find(':') == std::string::npos) node["address"].fail("expected host:port of a hilsim-world");
+    for (const char* k : {"file", "vehicle_collisions", "terrain", "objects", "sounds", "areas"})
+      if (node.has(k))
+        node[k].fail(std::string("'") + k + "' belongs to the hilsim-world at " + c.address + ", not here");
+    return c;
+  }
   if (node.has("file")) c.file = resolve(node, "file", base_dir, "world file");
   c.vehicle_collisions = node.get_bool("vehicle_collisions", false);
 

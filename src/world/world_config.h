@@ -85,6 +85,9 @@ struct AreaSpec {
 };
 
 struct WorldConfig {
+  // a world served by hilsim-world ("host:port" of its control port); then
+  // nothing else may be given: the world is the server's
+  std::string address;
   std::string file;  // absolute MJCF path; empty = a flat floor only
   bool vehicle_collisions = false;
   TerrainSpec terrain;

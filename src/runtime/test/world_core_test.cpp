@@ -109,3 +109,125 @@ TEST(WorldCore, WorldSensorsReportToTheGroundStationAsMavlink) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+#include "runtime/remote_world.h"
+#include "runtime/world_server.h"
+#include "sim/collision_shape.h"
+#include "sim/model_preset.h"
+#include "sim/vehicle.h"
+
+namespace hilsim::runtime {
+namespace {
+
+// a world server on its own thread, on an OS-assigned port
+struct ServerThread {
+  std::unique_ptr<WorldServer> server;
+  std::thread thread;
+  explicit ServerThread(const world::WorldConfig& c) {
+    WorldServerOptions o;
+    o.port = 0;
+    o.world = c;
+    o.quiet = true;
+    server = std::make_unique<WorldServer>(o);
+    thread = std::thread([this] { server->run(); });
+  }
+  ~ServerThread() {
+    server->stop();
+    thread.join();
+  }
+  std::string address() const { return "127.0.0.1:" + std::to_string(server->control_port()); }
+};
+
+world::WorldConfig obstacles_world() {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/obstacles.xml";
+  return c;
+}
+
+sim::VehicleSetup wall_run_setup() {
+  sim::VehicleSetup s;
+  s.initial.p_ned_m = Vec3(23.0, 0.3, -3);
+  s.initial.v_ned_m_s = Vec3(5, 0, 0);  // at wall_north
+  s.start_on_ground = false;
+  return s;
+}
+
+TEST(RemoteWorld, ALockstepRunThroughHilsimWorldMatchesTheInProcessWorldBitForBit) {
+  const world::WorldConfig wc = obstacles_world();
+  sim::ActuatorInput u;
+  u.armed = true;
+  for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+
+  // in-process
+  world::VehicleEntry e;
+  e.name = "x500";
+  e.shape = sim::load_collision_shape("x500");
+  e.initial = wall_run_setup().initial;
+  world::World w(wc, {e});
+  world::WorldCoupling coupling(w.make_view(0), e.shape, 1.0 / 250);
+  sim::Vehicle local(sim::load_model("x500"), wall_run_setup(), &coupling.view());
+  coupling.before_step(0);
+  coupling.after_step(0, local.truth().state);
+
+  // through the protocol
+  ServerThread server(wc);
+  world::proto::CreateVehicle req;
+  req.name = "x500";
+  req.model = "x500";
+  req.p_ned_m = e.initial.p_ned_m;
+  auto link = connect_vehicle(server.address(), req);
+  sim::Vehicle remote(sim::load_model("x500"), wall_run_setup(), link.get());
+  link->exchange(0, remote.truth().state, true);
+
+  int impacts_local = 0, impacts_remote = 0;
+  for (int k = 0; k < 500; ++k) {
+    local.step(u, coupling.before_step(local.time_ns() + local.period_ns()));
+    coupling.after_step(local.time_ns(), local.truth().state);
+    for (int i = 0; i < coupling.reaction().event_count(); ++i) impacts_local += coupling.reaction().events()[i].begin;
+    remote.step(u, link->wrench());
+    link->exchange(remote.time_ns(), remote.truth().state, true);
+    for (int i = 0; i < link->event_count(); ++i) impacts_remote += link->event(i).begin;
+    ASSERT_EQ(local.truth().state.p_ned_m, remote.truth().state.p_ned_m) << "step " << k;
+    ASSERT_EQ(local.truth().state.q_ned_body.coeffs(), remote.truth().state.q_ned_body.coeffs()) << "step " << k;
+  }
+  EXPECT_GE(impacts_local, 1) << "the run must reach the wall to prove anything";
+  EXPECT_EQ(impacts_local, impacts_remote);
+  EXPECT_EQ(link->stats().timeouts, 0u);
+  EXPECT_LT(local.truth().state.p_ned_m.x(), 24.8);
+}
+
+TEST(RemoteWorld, BadRequestsGetANamedErrorAndGarbageIsCounted) {
+  ServerThread server(obstacles_world());
+  world::proto::CreateVehicle req;
+  req.name = "ghost";
+  req.model = "no_such_preset";
+  try {
+    connect_vehicle(server.address(), req, 2.0);
+    FAIL() << "an unknown preset was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_preset"), std::string::npos) << e.what();
+  }
+  // garbage at the control port: counted, the server keeps serving
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(server.server->control_port());
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const char junk[] = "HSWP\x01\x63garbage";
+  for (int i = 0; i < 10; ++i) sendto(fd, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  close(fd);
+  ASSERT_TRUE(testing::wait_for([&] { return server.server->stats().rejected >= 10; }, 10));
+  req.name = "real";
+  req.model = "x500";
+  EXPECT_NO_THROW(connect_vehicle(server.address(), req, 2.0));
+  // nothing listening: a clear error, not a hang
+  try {
+    connect_vehicle("127.0.0.1:1", req, 0.5);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is hilsim-world running"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hilsim::runtime

@@ -1,0 +1,4 @@
+// hilsim-world: the synthetic world as its own process (runtime/world_command.h)
+#include "runtime/world_command.h"
+
+int main(int argc, char** argv) { return hilsim::runtime::world_command(argc - 1, argv + 1); }

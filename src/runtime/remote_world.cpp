@@ -1,0 +1,190 @@
+#include "runtime/remote_world.h"
+
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "io/clock.h"
+#include "io/socket_address.h"
+
+namespace hilsim::runtime {
+namespace {
+
+namespace p = world::proto;
+
+std::pair<std::string, std::uint16_t> split_address(const std::string& a) {
+  const auto colon = a.rfind(':');
+  if (colon == std::string::npos) throw std::runtime_error("world address '" + a + "': expected host:port");
+  const long port = std::strtol(a.c_str() + colon + 1, nullptr, 10);
+  if (port <= 0 || port > 65535) throw std::runtime_error("world address '" + a + "': bad port");
+  return {a.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
+int connected_udp(const std::string& host, std::uint16_t port) {
+  const sockaddr_in addr = io::resolve_ipv4(host, port, "world");
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0 || connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const int e = errno;
+    if (fd >= 0) close(fd);
+    throw std::runtime_error("world " + host + ":" + std::to_string(port) + ": " + std::strerror(e));
+  }
+  return fd;
+}
+
+// one datagram within timeout_s, or 0
+std::size_t recv_within(int fd, std::uint8_t* buf, std::size_t cap, double timeout_s) {
+  pollfd pfd{fd, POLLIN, 0};
+  if (poll(&pfd, 1, static_cast<int>(timeout_s * 1000.0) + 1) <= 0) return 0;
+  const ssize_t n = recv(fd, buf, cap, 0);
+  return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+}  // namespace
+
+std::unique_ptr<RemoteWorldLink> connect_vehicle(const std::string& control_address, const p::CreateVehicle& request,
+                                                 double connect_timeout_s, double reply_timeout_s) {
+  const auto [host, port] = split_address(control_address);
+  const int ctl = connected_udp(host, port);
+  std::uint8_t out[p::kMaxDatagram], in[p::kMaxDatagram + 1];
+  const std::size_t n = p::encode(out, 1, request);
+  if (n == 0) {
+    close(ctl);
+    throw std::runtime_error("world: the CREATE_VEHICLE request for '" + request.name + "' does not fit a datagram");
+  }
+  const TimeNs deadline = io::monotonic_now_ns() + s_to_ns(connect_timeout_s);
+  // a world that is still starting answers a later try (UDP: requests are idempotent)
+  while (io::monotonic_now_ns() < deadline) {
+    (void)send(ctl, out, n, 0);
+    const std::size_t k = recv_within(ctl, in, sizeof in, 0.2);
+    if (k == 0) continue;
+    const auto h = p::decode_header(in, k);
+    if (!h || h->seq != 1) continue;
+    if (h->type == p::Type::kError) {
+      const auto e = p::decode_error(in, k);
+      close(ctl);
+      throw std::runtime_error("world " + control_address + ": " + (e ? e->text : std::string("error")));
+    }
+    const auto created = h->type == p::Type::kVehicleCreated ? p::decode_vehicle_created(in, k) : std::nullopt;
+    if (!created) continue;
+    close(ctl);
+    const int fd = connected_udp(host, created->channel_port);
+    std::unique_ptr<RemoteWorldLink> link(new RemoteWorldLink(fd, h->vehicle, reply_timeout_s, 0.0));
+    // the world's top surface under the start (asked from high above), before
+    // the vehicle is put on it
+    const Vec3 above(request.p_ned_m.x(), request.p_ned_m.y(), -500.0);
+    link->exchange(0, sim::RigidBodyState{above, Vec3::Zero(), request.q_ned_body, Vec3::Zero()}, true);
+    return link;
+  }
+  close(ctl);
+  throw std::runtime_error("world " + control_address + ": no answer to CREATE_VEHICLE for '" + request.name +
+                           "' within " + std::to_string(connect_timeout_s) + " s (is hilsim-world running?)");
+}
+
+RemoteWorldLink::RemoteWorldLink(int fd, std::uint16_t id, double timeout_s, double ground_z)
+    : fd_(fd), id_(id), timeout_s_(timeout_s), ground_z_(ground_z) {}
+
+RemoteWorldLink::~RemoteWorldLink() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::optional<double> RemoteWorldLink::raycast(const Vec3& origin, const Vec3& dir, double max_range_m) const {
+  // the reported ground as a level plane
+  if (dir.z() <= 1e-9 || origin.z() > ground_z_) return std::nullopt;
+  const double d = (ground_z_ - origin.z()) / dir.z();
+  if (d > max_range_m) return std::nullopt;
+  return d;
+}
+
+void RemoteWorldLink::exchange(TimeNs t_ns, const sim::RigidBodyState& x, bool wait) {
+  event_count_ = 0;
+  sensors_updated_ = false;
+  p::Pose pose{t_ns, x.p_ned_m, x.v_ned_m_s, x.q_ned_body, x.omega_body_rad_s};
+  std::uint8_t out[p::kMaxDatagram];
+  const std::size_t n = p::encode(out, ++seq_, id_, pose);
+  if (send(fd_, out, n, 0) == static_cast<ssize_t>(n)) ++stats_.poses_sent;
+  receive(seq_, wait);
+}
+
+void RemoteWorldLink::on_datagram(const std::uint8_t* d, std::size_t n, std::uint32_t want_seq, bool* got) {
+  const auto h = p::decode_header(d, n);
+  if (!h) {
+    ++stats_.rejected;
+    return;
+  }
+  if (h->seq < want_seq && h->type == p::Type::kReaction) ++stats_.stale;  // late, but still the newest news
+  switch (h->type) {
+    case p::Type::kReaction: {
+      const auto r = p::decode_reaction(d, n);
+      if (!r) {
+        ++stats_.rejected;
+        return;
+      }
+      ++stats_.reactions;
+      wrench_.force_ned_n = r->force_ned_n;
+      wrench_.torque_body_n_m = r->torque_body_n_m;
+      ground_z_ = r->ground_z_below_ned_m;
+      contacts_ = r->contacts;
+      stats_.server_ns_total += r->server_ns;
+      if (h->seq == want_seq) *got = true;
+      return;
+    }
+    case p::Type::kEvent: {
+      const auto e = p::decode_event(d, n);
+      if (!e) {
+        ++stats_.rejected;
+        return;
+      }
+      ++stats_.events;
+      if (event_count_ >= kMaxEvents) return;
+      world::CollisionEvent& ev = events_[event_count_++];
+      ev = world::CollisionEvent{};
+      ev.sim_time_ns = e->sim_time_ns;
+      ev.begin = e->begin;
+      ev.normal_ned = e->normal_ned;
+      ev.approach_speed_m_s = e->approach_speed_m_s;
+      ev.impulse_n_s = e->impulse_n_s;
+      std::memcpy(ev.obstacle.data(), e->obstacle.data(), std::min(e->obstacle.size(), ev.obstacle.size() - 1));
+      return;
+    }
+    case p::Type::kSensors:
+      if (p::decode_sensors(d, n, sensors_)) {
+        sensors_updated_ = true;
+        ++stats_.sensors;
+      } else {
+        ++stats_.rejected;
+      }
+      return;
+    default:
+      ++stats_.rejected;
+  }
+}
+
+void RemoteWorldLink::receive(std::uint32_t want_seq, bool wait) {
+  std::uint8_t buf[p::kMaxDatagram + 1];
+  bool got = false;
+  const TimeNs t0 = io::monotonic_now_ns();
+  const TimeNs deadline = t0 + s_to_ns(timeout_s_);
+  for (;;) {
+    const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+    if (n > 0) {
+      on_datagram(buf, static_cast<std::size_t>(n), want_seq, &got);
+      continue;  // drain: events and sensors follow their reaction
+    }
+    if (!wait || got) break;
+    const TimeNs now = io::monotonic_now_ns();
+    if (now >= deadline) {
+      ++stats_.timeouts;
+      break;
+    }
+    pollfd pfd{fd_, POLLIN, 0};
+    (void)poll(&pfd, 1, static_cast<int>((deadline - now) / kNsPerMs) + 1);
+  }
+  if (wait && got) stats_.round_trip_ns_total += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
+}
+
+}  // namespace hilsim::runtime
