@@ -12,3 +12,8 @@ if(TARGET hilsim_runtime)
   add_executable(hilsim-bench-core core_bench.cpp)
   target_link_libraries(hilsim-bench-core PRIVATE hilsim::runtime Threads::Threads hilsim_warnings)
 endif()
+# the synthetic world: contact queries, rays, fleets in obstacles.xml, the world protocol's round trip
+if(TARGET hilsim_runtime AND TARGET hilsim_world AND TARGET benchmark::benchmark)
+  add_executable(hilsim-bench-world world_bench.cpp)
+  target_link_libraries(hilsim-bench-world PRIVATE hilsim::runtime hilsim::world benchmark::benchmark hilsim_warnings)
+endif()

@@ -462,6 +462,9 @@ int VehicleWorld::collide() {
     for (std::size_t i = 0; i < world_.vehicles_.size(); ++i) {
       if (i == index_) continue;
       const World::VehicleInfo& o = world_.vehicles_[i];
+      // whole vehicles first: most are far away
+      const Eigen::Map<const Vec3> other(data_->xpos + 3 * o.body);
+      if ((other - centre).squaredNorm() > std::pow(o.bounding_radius_m + v.bounding_radius_m, 2)) continue;
       for (int g = o.geom_begin; g < o.geom_end; ++g) test(g);
     }
   }
