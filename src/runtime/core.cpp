@@ -270,7 +270,10 @@ void FrameworkCore::stop() {
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
   if (!options_.timing_dir.empty()) {
     mkdir(options_.timing_dir.c_str(), 0755);
-    for (auto& s : sessions_) s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv");
+    for (auto& s : sessions_) {
+      s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv");
+      if (scenario_.has_world) write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts());
+    }
   }
 }
 

@@ -10,16 +10,26 @@ namespace hilsim::runtime {
 void TimingLog::write_csv(const std::string& path) const {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("timing log: cannot create '" + path + "': " + std::strerror(errno));
-  std::fputs("k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns\n", f);
+  std::fputs("k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns\n", f);
   const std::size_t n = std::min<std::uint64_t>(next_, rows_.size());
   const std::size_t first = next_ > rows_.size() ? next_ % rows_.size() : 0;
   for (std::size_t i = 0; i < n; ++i) {
     const TimingRecord& r = rows_[(first + i) % rows_.size()];
-    std::fprintf(f, "%llu,%llu,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(r.k),
+    std::fprintf(f, "%llu,%llu,%lld,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(r.k),
                  static_cast<unsigned long long>(r.sim_time_us), static_cast<long long>(r.t_act_rx_ns),
                  static_cast<long long>(r.t_step_start_ns), static_cast<long long>(r.t_step_end_ns),
-                 static_cast<long long>(r.t_sns_tx_ns));
+                 static_cast<long long>(r.t_sns_tx_ns), static_cast<long long>(r.world_ns));
   }
+  if (std::fclose(f) != 0) throw std::runtime_error("timing log: write to '" + path + "' failed");
+}
+
+void write_impacts_csv(const std::string& path, const std::vector<ImpactRecord>& impacts) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("timing log: cannot create '" + path + "': " + std::strerror(errno));
+  std::fputs("sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns\n", f);
+  for (const ImpactRecord& r : impacts)
+    std::fprintf(f, "%llu,%s,%.4f,%lld,%lld\n", static_cast<unsigned long long>(r.sim_time_us), r.obstacle.data(),
+                 r.approach_m_s, static_cast<long long>(r.l_impact_sim_ns), static_cast<long long>(r.l_impact_wall_ns));
   if (std::fclose(f) != 0) throw std::runtime_error("timing log: write to '" + path + "' failed");
 }
 

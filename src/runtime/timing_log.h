@@ -9,6 +9,7 @@
 //
 // Thread safety: one writer (the vehicle's thread); write_csv() after it stopped.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +25,17 @@ struct TimingRecord {
   TimeNs t_step_start_ns = 0;
   TimeNs t_step_end_ns = 0;
   TimeNs t_sns_tx_ns = 0;  // sensor message k handed to the OS
+  TimeNs world_ns = 0;  // spent on the world in this exchange (T_se: contacts, rays, world sensors, protocol)
+};
+
+// one collision as the core felt it: found after a step, its reaction applied
+// from the next one (L_impact, paper Figs. 21-23)
+struct ImpactRecord {
+  std::uint64_t sim_time_us = 0;  // when the contact was found
+  double approach_m_s = 0;
+  std::int64_t l_impact_sim_ns = 0;  // sim time from the impact to the step applying its reaction
+  std::int64_t l_impact_wall_ns = 0;  // wall time from finding it to applying the reaction
+  std::array<char, 32> obstacle{};
 };
 
 class TimingLog {
@@ -54,5 +66,8 @@ class TimingLog {
   std::uint64_t next_ = 0;
   TimingRecord* last_ = nullptr;
 };
+
+// impacts_<vehicle>.csv: sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns
+void write_impacts_csv(const std::string& path, const std::vector<ImpactRecord>& impacts);
 
 }  // namespace hilsim::runtime

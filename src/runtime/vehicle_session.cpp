@@ -47,6 +47,7 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
       router_link_(config.name, 1024),
       timing_(options.timing_rows),
       world_messages_(static_cast<std::uint8_t>(config.sysid)) {
+  if (options.timing_rows > 0) impacts_.reserve(4096);
   // one exchange = sim steps until the IMU's next sample
   const double imu_rate = vehicle_->sensor_suite().config().imu.rate_hz;
   exchange_period_ns_ = period_ns(imu_rate > 0 ? imu_rate : vehicle_->sim_rate_hz());
@@ -327,7 +328,9 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
     r->t_step_start_ns = t0;
     r->t_step_end_ns = t1;
     r->t_sns_tx_ns = t2;
+    r->world_ns = exchange_world_ns_;
   }
+  exchange_world_ns_ = 0;
   last_sensor_time_us_ = time_usec;
   ++exchange_k_;
   ++stats_.exchanges;
@@ -385,10 +388,27 @@ void VehicleSession::attach_remote_world(std::unique_ptr<RemoteWorldLink> link,
   }
 }
 
+void VehicleSession::note_reaction_applied(TimeNs now_ns) {
+  if (pending_impact_ < 0) return;
+  ImpactRecord& r = impacts_[static_cast<std::size_t>(pending_impact_)];
+  r.l_impact_sim_ns = vehicle_->period_ns();  // found at the end of step k, applied over step k + 1
+  r.l_impact_wall_ns = now_ns - pending_impact_wall_ns_;
+  pending_impact_ = -1;
+}
+
 void VehicleSession::note_collision(const world::CollisionEvent& ev) {
   if (!collision_events_.push(ev)) ++stats_.lost_events;
   if (!ev.begin) return;
   ++stats_.impacts;
+  if (impacts_.size() < impacts_.capacity()) {
+    ImpactRecord r;
+    r.sim_time_us = static_cast<std::uint64_t>(ev.sim_time_ns / kNsPerUs);
+    r.approach_m_s = ev.approach_speed_m_s;
+    r.obstacle = ev.obstacle;
+    impacts_.push_back(r);  // within the reserved capacity: no allocation
+    pending_impact_ = static_cast<int>(impacts_.size() - 1);
+    pending_impact_wall_ns_ = io::monotonic_now_ns();
+  }
   // the ground station hears of a hit, at most once a second of sim time
   if (last_collision_text_ns_ < 0 || ev.sim_time_ns - last_collision_text_ns_ >= kNsPerS) {
     last_collision_text_ns_ = ev.sim_time_ns;
@@ -429,6 +449,7 @@ void VehicleSession::emit_world_outputs(const world::WorldSensorsConfig& c, cons
 
 void VehicleSession::step_vehicle() {
   if (remote_) {
+    note_reaction_applied(io::monotonic_now_ns());
     vehicle_->step(held_, remote_->wrench());
     const TimeNs t0 = io::monotonic_now_ns();
     const sim::RigidBodyState& st = vehicle_->truth().state;
@@ -437,7 +458,9 @@ void VehicleSession::step_vehicle() {
     if (remote_->contacts() > 0) ++stats_.contact_steps;
     for (int i = 0; i < remote_->event_count(); ++i) note_collision(remote_->event(i));
     if (remote_->sensors_updated()) emit_world_outputs(remote_sensors_, remote_->sensors());
-    stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
+    const TimeNs dt_world = io::monotonic_now_ns() - t0;
+    stats_.world_ns += static_cast<std::uint64_t>(dt_world);
+    exchange_world_ns_ += dt_world;
     return;
   }
   if (coupling_) {
@@ -449,6 +472,7 @@ void VehicleSession::step_vehicle() {
       w.force_ned_n += external_.force_ned_n;
       w.torque_body_n_m += external_.torque_body_n_m;
     }
+    note_reaction_applied(io::monotonic_now_ns());
     vehicle_->step(held_, w);
     const TimeNs t0 = io::monotonic_now_ns();
     const sim::RigidBodyState& st = vehicle_->truth().state;
@@ -462,7 +486,9 @@ void VehicleSession::step_vehicle() {
       note_collision(ev);
     }
     if (world_sensors_->any()) emit_world_sensors(st);
-    stats_.world_ns += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
+    const TimeNs dt_world = io::monotonic_now_ns() - t0;
+    stats_.world_ns += static_cast<std::uint64_t>(dt_world);
+    exchange_world_ns_ += dt_world;
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
     return;
@@ -545,7 +571,9 @@ void VehicleSession::on_servo_datagram(const std::uint8_t* data, std::size_t len
     r->t_step_start_ns = t0;
     r->t_step_end_ns = t1;
     r->t_sns_tx_ns = t2;
+    r->world_ns = exchange_world_ns_;
   }
+  exchange_world_ns_ = 0;
   ++exchange_k_;
   ++stats_.exchanges;
   if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {

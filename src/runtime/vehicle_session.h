@@ -117,6 +117,8 @@ class VehicleSession {
   const sim::Vehicle& vehicle() const { return *vehicle_; }
   const SessionStats& stats() const { return stats_; }
   const TimingLog& timing() const { return timing_; }
+  // collisions with their L_impact (kept while the timing log is on, up to 4096)
+  const std::vector<ImpactRecord>& impacts() const { return impacts_; }
   router::QueueLink& router_link() { return router_link_; }
   // the in-process world: this vehicle's view (the Vehicle was built with it as
   // its WorldQuery); contacts are found after every step and their reaction
@@ -202,6 +204,11 @@ class VehicleSession {
   void emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o);
   void note_collision(const world::CollisionEvent& ev);
   std::unique_ptr<RemoteWorldLink> remote_;
+  TimeNs exchange_world_ns_ = 0;  // world time in the exchange being built
+  std::vector<ImpactRecord> impacts_;  // reserved when timing is on
+  int pending_impact_ = -1;  // impacts_ index found after the last step, reaction not applied yet
+  TimeNs pending_impact_wall_ns_ = 0;
+  void note_reaction_applied(TimeNs now_ns);
   world::WorldSensorsConfig remote_sensors_;
   void post_to_router(const mavlink::Frame& f);
   SpscQueue<world::CollisionEvent> collision_events_{256};

@@ -3,8 +3,11 @@
 
 Each run directory holds CSV files written with --timing-log DIR:
   core_<vehicle>.csv   written by the framework core, one row per sensor message:
-      k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns
-      (t_act_rx_ns is 0 when the step was not triggered by an actuator message)
+      k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns
+      (t_act_rx_ns is 0 when the step was not triggered by an actuator message;
+      world_ns, with a world, the time the exchange spent on it)
+  impacts_<vehicle>.csv  with a world: one row per collision,
+      sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns
   board_<vehicle>.csv  written by the control software (hilsim-autopilot's probe):
       k,t_sns_ns,t_c_ns,t_cs_ns
       t_sns: sensor message received, t_c: control computed, t_cs: actuator sent
@@ -14,6 +17,8 @@ Measures (paper section 7.1), all from monotonic clocks:
            the core's response time t_sns_tx(k+1) - t_act_rx(k), labelled so)
   T_sns  = t_sns(k+1) - t_sns(k)  sensor inter-arrival time
   step   = t_step_end - t_step_start  compute time of one simulation step
+  T_se   = world_ns                  the world's share of an exchange (paper Fig. 21)
+  L_impact = contact found -> reaction applied, in sim and wall time (Figs. 22-23)
 
 Output: a Markdown/text table on stdout (mean, std, p50, p99, max per
 vehicle count), summary.csv, and PNG histograms in the output directory.
@@ -62,6 +67,17 @@ def diffs(xs):
     return [b - a for a, b in zip(xs, xs[1:])]
 
 
+def read_impacts(path):
+    out = []
+    with open(path, newline="") as f:
+        for i, r in enumerate(csv.DictReader(f)):
+            try:
+                out.append((int(r["l_impact_sim_ns"]), int(r["l_impact_wall_ns"])))
+            except (KeyError, TypeError, ValueError):
+                raise SystemExit(f"{path}:{i + 2}: expected l_impact_sim_ns and l_impact_wall_ns integers")
+    return out
+
+
 def core_measures(cols):
     """L (core response), T_sns and step time in microseconds from a core log."""
     act, tx = cols.get("t_act_rx_ns", []), cols.get("t_sns_tx_ns", [])
@@ -83,12 +99,20 @@ def analyse_run(run_dir, warmup):
     if not core and not board:
         raise SystemExit(f"{run_dir}: no core_*.csv or board_*.csv timing logs found")
     out = {"dir": run_dir, "vehicles": max(len(core), len(board)), "L_board": [], "T_board": [],
-           "L_core": [], "T_core": [], "step": []}
+           "L_core": [], "T_core": [], "step": [], "T_se": [], "L_impact_sim": [], "L_impact_wall": []}
     for f in core:
-        lat, t, step = core_measures(read_csv(os.path.join(run_dir, f)))
+        cols = read_csv(os.path.join(run_dir, f))
+        lat, t, step = core_measures(cols)
         out["L_core"] += lat[warmup:]
         out["T_core"] += t[warmup:]
         out["step"] += step[warmup:]
+        out["T_se"] += [w / 1e3 for w in cols.get("world_ns", [])[warmup:] if w > 0]
+    for f in files:
+        if f.startswith("impacts_") and f.endswith(".csv"):
+            for sim_ns, wall_ns in read_impacts(os.path.join(run_dir, f)):
+                if sim_ns > 0:
+                    out["L_impact_sim"].append(sim_ns / 1e3)
+                    out["L_impact_wall"].append(wall_ns / 1e3)
     for f in board:
         lat, t = board_measures(read_csv(os.path.join(run_dir, f)))
         out["L_board"] += lat[warmup:]
@@ -114,7 +138,10 @@ def plot(runs, outdir):
     for key, title, fname in (("L_board", "L_sim at the board (paper Figs. 17-18)", "latency_board.png"),
                               ("L_core", "core response: actuator in -> sensor out", "latency_core.png"),
                               ("T_board", "T_sns at the board", "tsns_board.png"),
-                              ("T_core", "T_sns at the core", "tsns_core.png")):
+                              ("T_core", "T_sns at the core", "tsns_core.png"),
+                              ("T_se", "T_se: the world's share of an exchange (paper Fig. 21)", "tse_world.png"),
+                              ("L_impact_wall", "L_impact: contact found -> reaction applied, wall time "
+                               "(paper Figs. 22-23)", "limpact_world.png")):
         data = [(r["vehicles"], r[key]) for r in runs if r[key]]
         if not data:
             continue
@@ -156,7 +183,8 @@ def main(argv=None):
     rows = []
     for r in runs:
         for key, label in (("L_board", "L_sim (board)"), ("L_core", "core response"), ("T_board", "T_sns (board)"),
-                           ("T_core", "T_sns (core)"), ("step", "step compute")):
+                           ("T_core", "T_sns (core)"), ("step", "step compute"), ("T_se", "T_se (world)"),
+                           ("L_impact_sim", "L_impact (sim time)"), ("L_impact_wall", "L_impact (wall)")):
             s = summarize(r[key])
             if s is None:
                 continue

@@ -60,6 +60,20 @@ class ReportTest(unittest.TestCase):
                 self.assertIn("figure:", out)
                 self.assertGreater(os.path.getsize(os.path.join(run, "latency_core.png")), 1000)
 
+    def test_world_timing_from_world_ns_and_impacts(self):
+        with tempfile.TemporaryDirectory() as d:
+            rows = [[k, k * 4000, k * 4_000_000, 0, 1000, k * 4_000_000 + 50_000, 2500 + k] for k in range(100)]
+            write(os.path.join(d, "core_v.csv"), ["k", "sim_time_us", "t_act_rx_ns", "t_step_start_ns",
+                                                  "t_step_end_ns", "t_sns_tx_ns", "world_ns"], rows)
+            write(os.path.join(d, "impacts_v.csv"),
+                  ["sim_time_us", "obstacle", "approach_m_s", "l_impact_sim_ns", "l_impact_wall_ns"],
+                  [[24940000, "wall_east", 4.51, 4000000, 3944600]])
+            r = rep.analyse_run(d, 10)
+            self.assertEqual(len(r["T_se"]), 90)
+            self.assertAlmostEqual(r["T_se"][0], 2.51)
+            self.assertEqual(r["L_impact_sim"], [4000.0])
+            self.assertAlmostEqual(r["L_impact_wall"][0], 3944.6)
+
     def test_bad_csv_names_file_and_line(self):
         with tempfile.TemporaryDirectory() as d:
             write(os.path.join(d, "core_a.csv"), ["k", "t_sns_tx_ns"], [[0, "oops"]])

@@ -222,7 +222,7 @@ TEST(FrameworkCore, TimingLogFeedsTheReport) {
   ASSERT_TRUE(in.good());
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns");
+  EXPECT_EQ(line, "k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns");
   int rows = 0, answered = 0;
   while (std::getline(in, line)) {
     ++rows;

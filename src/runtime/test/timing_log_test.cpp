@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -25,10 +26,45 @@ TEST(TimingLog, RingKeepsTheNewestRowsAndWritesCsv) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(),
-            "k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns\n"
-            "2,8000,0,0,0,1002\n3,12000,0,0,0,1003\n4,16000,77,0,0,1004\n");
+            "k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns\n"
+            "2,8000,0,0,0,1002,0\n3,12000,0,0,0,1003,0\n4,16000,77,0,0,1004,0\n");
   EXPECT_FALSE(TimingLog(0).enabled());
   EXPECT_THROW(log.write_csv("/nonexistent/x.csv"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(TimingLog, WorldTimeColumnAndImpactsFile) {
+  TimingLog log(4);
+  TimingRecord* r = log.begin(0);
+  ASSERT_NE(r, nullptr);
+  r->world_ns = 1234;
+  const std::string path = ::testing::TempDir() + "/core_w.csv";
+  log.write_csv(path);
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(header.find(",world_ns"), std::string::npos) << header;
+  EXPECT_EQ(row.substr(row.rfind(',') + 1), "1234");
+
+  ImpactRecord imp;
+  imp.sim_time_us = 24940000;
+  imp.approach_m_s = 4.51;
+  imp.l_impact_sim_ns = 4000000;
+  imp.l_impact_wall_ns = 3944600;
+  std::snprintf(imp.obstacle.data(), imp.obstacle.size(), "wall_east");
+  const std::string ipath = ::testing::TempDir() + "/impacts_w.csv";
+  write_impacts_csv(ipath, {imp});
+  std::ifstream iin(ipath);
+  std::getline(iin, header);
+  std::getline(iin, row);
+  EXPECT_EQ(header, "sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns");
+  EXPECT_EQ(row, "24940000,wall_east,4.5100,4000000,3944600");
 }
 
 }  // namespace
