@@ -232,7 +232,10 @@ void FrameworkCore::drain_collision_events() {
       const std::string what = ev.obstacle[0] != 0 ? std::string(ev.obstacle.data())
                                : world_            ? world_->geom_label(ev.obstacle_geom)
                                                    : std::string("?");
-      if (ev.begin)
+      if (ev.broken_rotor >= 0)
+        std::fprintf(stderr, "hilsim: [%s] collision: rotor %d broken by '%s' at sim t=%.3f s\n", s->name().c_str(),
+                     ev.broken_rotor + 1, what.c_str(), ns_to_s(ev.sim_time_ns));
+      else if (ev.begin)
         std::fprintf(stderr,
                      "hilsim: [%s] collision: hit '%s' at sim t=%.3f s, %.2f m/s, normal NED (%.2f, %.2f, %.2f)\n",
                      s->name().c_str(), what.c_str(), ns_to_s(ev.sim_time_ns), ev.approach_speed_m_s, ev.normal_ned.x(),

@@ -346,6 +346,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
 void VehicleSession::attach_world(std::unique_ptr<world::VehicleWorld> view, const sim::CollisionShape& shape,
                                   const world::WorldSensorsConfig& sensors) {
   coupling_ = std::make_unique<world::WorldCoupling>(std::move(view), shape, 1.0 / vehicle_->sim_rate_hz());
+  if (shape.reaction.rotor_strike_breaks_rotor) rotor_of_geom_ = shape.rotor_of_geom;
   coupling_->before_step(vehicle_->time_ns());
   coupling_->after_step(vehicle_->time_ns(), vehicle_->truth().state);
   const world::World& w = coupling_->view().world();
@@ -478,6 +479,24 @@ void VehicleSession::step_vehicle() {
     const sim::RigidBodyState& st = vehicle_->truth().state;
     const int n = coupling_->after_step(vehicle_->time_ns(), st);
     if (n > 0) ++stats_.contact_steps;
+    // a rotor disc that strikes anything breaks, when the preset says so
+    for (int i = 0; i < n && !rotor_of_geom_.empty(); ++i) {
+      const world::WorldContact& c = coupling_->view().contacts()[i];
+      const int rotor = static_cast<std::size_t>(c.vehicle_geom) < rotor_of_geom_.size()
+                            ? rotor_of_geom_[static_cast<std::size_t>(c.vehicle_geom)]
+                            : -1;
+      if (rotor < 0 || !vehicle_->set_actuator_failed(rotor, true)) continue;
+      rotor_of_geom_[static_cast<std::size_t>(c.vehicle_geom)] = -1;  // broken once
+      world::CollisionEvent ev;
+      ev.sim_time_ns = vehicle_->time_ns();
+      ev.begin = false;
+      ev.obstacle_geom = c.obstacle_geom;
+      ev.broken_rotor = rotor;
+      const std::string& name = coupling_->view().world().geom_name(c.obstacle_geom);
+      std::memcpy(ev.obstacle.data(), name.data(), std::min(name.size(), ev.obstacle.size() - 1));
+      if (!collision_events_.push(ev)) ++stats_.lost_events;
+      ++stats_.broken_rotors;
+    }
     const world::ContactReaction& r = coupling_->reaction();
     for (int i = 0; i < r.event_count(); ++i) {
       world::CollisionEvent ev = r.events()[i];

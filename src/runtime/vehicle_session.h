@@ -88,6 +88,7 @@ struct SessionStats {
   // the in-process world (src/world)
   RelaxedCounter contact_steps;  // steps that ended touching an obstacle
   RelaxedCounter impacts;  // contact episodes begun
+  RelaxedCounter broken_rotors;  // rotor discs broken by strikes (preset rotor_strike_breaks_rotor)
   RelaxedCounter world_ns;  // CPU spent in world queries (collide + reaction), ns
   RelaxedCounter lost_events;  // collision events the log queue had no room for
   RelaxedCounter world_messages;  // world sensor and collision MAVLink messages sent
@@ -204,6 +205,7 @@ class VehicleSession {
   void emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o);
   void note_collision(const world::CollisionEvent& ev);
   std::unique_ptr<RemoteWorldLink> remote_;
+  std::vector<int> rotor_of_geom_;  // the collision shape's rotor discs, when strikes break rotors
   TimeNs exchange_world_ns_ = 0;  // world time in the exchange being built
   std::vector<ImpactRecord> impacts_;  // reserved when timing is on
   int pending_impact_ = -1;  // impacts_ index found after the last step, reaction not applied yet

@@ -48,6 +48,13 @@ class DynamicsModel {
   // fixed sample time the model must be stepped at (dt a whole multiple of
   // it), or 0 when any positive dt is accepted
   virtual double sample_time_s() const { return 0.0; }
+  // fault injection: actuator `channel` stops for good (a broken rotor, a
+  // dead motor) until reset() or until cleared; false when the model has no
+  // such fault (the default)
+  virtual bool set_actuator_failed(int channel, bool failed) {
+    (void)channel, (void)failed;
+    return false;
+  }
   // distance from the body origin down to the lowest ground contact point
   // with the vehicle level: spawn at z = ground_z - ground_clearance_m() to
   // start resting on the ground

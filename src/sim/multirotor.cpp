@@ -158,7 +158,16 @@ Wrench Multirotor::wrench(const RigidBodyState& x, const std::array<double, Mult
   return w;
 }
 
+bool Multirotor::set_actuator_failed(int channel, bool failed) {
+  if (channel < 0 || channel >= rotor_count_) return false;
+  const std::uint32_t bit = 1u << channel;
+  failed_rotors_ = failed ? failed_rotors_ | bit : failed_rotors_ & ~bit;
+  if (failed) state_.rotor_omega_rad_s[static_cast<std::size_t>(channel)] = 0.0;  // the prop is gone
+  return true;
+}
+
 void Multirotor::reset(const RigidBodyState& initial) {
+  failed_rotors_ = 0;
   state_ = MultirotorState{};
   state_.body = initial;
   state_.body.q_ned_body.normalize();
@@ -207,7 +216,8 @@ void Multirotor::step(const ActuatorInput& input, const EnvironmentSample& env, 
   std::array<double, MultirotorParams::kMaxRotors> omega_cmd{};
   for (int i = 0; i < rotor_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    omega_cmd[k] = speed_scale * commanded_omega_rad_s(input.controls[k], input.armed);
+    omega_cmd[k] =
+        (failed_rotors_ >> i) & 1u ? 0.0 : speed_scale * commanded_omega_rad_s(input.controls[k], input.armed);
   }
   const Vec3 v_start_ned_m_s = state_.body.v_ned_m_s;
 

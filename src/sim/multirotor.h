@@ -48,6 +48,7 @@
 // Thread safety: none; one owner thread.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,9 @@ class Multirotor final : public DynamicsModel {
   std::string_view name() const override { return params_.name; }
   int actuator_count() const override { return rotor_count_; }
   double ground_clearance_m() const override { return contact_.clearance_m(); }
+  // a failed rotor stops at once and gives no thrust or torque (cleared by reset())
+  bool set_actuator_failed(int channel, bool failed) override;
+  bool rotor_failed(int channel) const { return (failed_rotors_ >> channel) & 1u; }
 
   const MultirotorParams& params() const { return params_; }
   const MultirotorState& state() const { return state_; }
@@ -156,6 +160,7 @@ class Multirotor final : public DynamicsModel {
   void refresh_sample(const EnvironmentSample& env, const ExternalWrench& external);
 
   MultirotorParams params_;
+  std::uint32_t failed_rotors_ = 0;  // bit i: rotor i broken
   RigidBody body_;
   GroundContact contact_;
   int rotor_count_ = 0;

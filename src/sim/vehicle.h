@@ -44,6 +44,8 @@ class Vehicle {
   void step(const ActuatorInput& input, const ExternalWrench& external = {});
   // back to the initial state at t = 0 (the sensors keep their random streams)
   void reset();
+  // fault injection (DynamicsModel::set_actuator_failed); false when the model has none
+  bool set_actuator_failed(int channel, bool failed) { return model_->set_actuator_failed(channel, failed); }
 
   const std::string& name() const { return setup_.name; }
   std::uint64_t step_index() const { return step_; }

@@ -36,6 +36,7 @@ struct CollisionEvent {
   double approach_speed_m_s = 0;  // at the first contact (>= 0)
   double impulse_n_s = 0;  // end events: the normal impulse over the episode
   std::array<char, 32> obstacle{};  // its name, when known (filled by whoever reports it)
+  int broken_rotor = -1;  // the rotor this hit broke (preset rotor_strike_breaks_rotor), or -1
 };
 
 class ContactReaction {

@@ -231,3 +231,41 @@ TEST(RemoteWorld, BadRequestsGetANamedErrorAndGarbageIsCounted) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+#include <filesystem>
+#include <fstream>
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(WorldCore, ARotorDiscThatStrikesAnObstacleBreaksWhenThePresetSaysSo) {
+  // x500 with rotor strikes on, resting on the floor; a box swings into its front rotors
+  const std::string dir = ::testing::TempDir();
+  std::ifstream base(std::string(HILSIM_SOURCE_DIR) + "/models/presets/x500.yaml");
+  std::ofstream preset(dir + "/x500_fragile.yaml");
+  preset << base.rdbuf() << "\ncollision:\n  rotor_strike_breaks_rotor: true\n";
+  preset.close();
+  const std::string yaml =
+      "scenario: {name: strike, duration_s: 1.5, realtime: false}\n"
+      "ground_stations: []\n"
+      "vehicles:\n  - {name: v, model: " +
+      dir +
+      "/x500_fragile.yaml, companion: none, link: {kind: none}}\n"
+      "world:\n  file: flat.xml\n  objects:\n"
+      "    - {name: ram, shape: box, size_m: [0.3, 0.8, 0.3], position_ned_m: [0.75, 0, -0.25],\n"
+      "       motion: {type: oscillate, axis_ned: [-1, 0, 0], amplitude_m: 0.35, period_s: 2}}\n";
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "strike.yaml"), opts);
+  core.start();
+  ASSERT_TRUE(testing::wait_for([&] { return core.sessions()[0]->finished(); }, 30));
+  core.stop();
+  const SessionStats& st = core.sessions()[0]->stats();
+  EXPECT_GE(st.impacts, 1u);
+  EXPECT_GE(st.broken_rotors, 1u) << "the front rotors are in the box's way";
+  EXPECT_LE(st.broken_rotors, 2u) << "only the front two can be reached";
+  std::filesystem::remove(dir + "/x500_fragile.yaml");
+}
+
+}  // namespace
+}  // namespace hilsim::runtime

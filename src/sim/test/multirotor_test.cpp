@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "math/rotation.h"
+#include "sim/model_preset.h"
 
 namespace hilsim::sim {
 namespace {
@@ -282,6 +283,34 @@ TEST(Multirotor, RejectsBadParametersAndSteps) {
   Multirotor m(x500_params());
   EXPECT_THROW(m.step(ActuatorInput{}, {}, {}, 0.0), std::invalid_argument);
   EXPECT_THROW(m.step(ActuatorInput{}, {}, {}, std::nan("")), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hilsim::sim
+
+namespace hilsim::sim {
+namespace {
+
+TEST(Multirotor, AFailedRotorStopsAndStaysStoppedUntilReset) {
+  Multirotor m(
+      read_multirotor_params(hilsim::ConfigNode::load_file(find_model_preset("x500", default_model_search_path()))));
+  RigidBodyState x;
+  x.p_ned_m = Vec3(0, 0, -10);
+  m.reset(x);
+  ActuatorInput u;
+  u.armed = true;
+  for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+  for (int k = 0; k < 50; ++k) m.step(u, EnvironmentSample{}, {}, 0.004);
+  ASSERT_GT(m.state().rotor_omega_rad_s[1], 700.0);
+  EXPECT_TRUE(m.set_actuator_failed(1, true));
+  EXPECT_FALSE(m.set_actuator_failed(7, true)) << "an x500 has four rotors";
+  for (int k = 0; k < 50; ++k) m.step(u, EnvironmentSample{}, {}, 0.004);
+  EXPECT_EQ(m.state().rotor_omega_rad_s[1], 0.0);
+  EXPECT_GT(m.state().rotor_omega_rad_s[0], 700.0);
+  // a quad with a rotor gone rolls/pitches away
+  EXPECT_GT(m.state().body.omega_body_rad_s.norm(), 1.0);
+  m.reset(x);
+  EXPECT_FALSE(m.rotor_failed(1));
 }
 
 }  // namespace
