@@ -39,9 +39,13 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim)
   add_test(NAME px4.x500_mission_first_sender_gcs
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_sitl_test.sh ${PROJECT_BINARY_DIR} x500
                    ${PROJECT_SOURCE_DIR}/scenarios/px4/x500.env)
+  add_test(NAME px4.x500_mission_in_obstacles_world
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_sitl_test.sh ${PROJECT_BINARY_DIR} x500
+                   ${PROJECT_SOURCE_DIR}/scenarios/px4/x500.env)
+  set_tests_properties(px4.x500_mission_in_obstacles_world PROPERTIES ENVIRONMENT WORLD=obstacles.xml)
   add_test(NAME px4.fleet_of_three_launched_by_hilsim
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_fleet_test.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(px4.iris_mission_first_sender_gcs px4.x500_mission_first_sender_gcs
+  set_tests_properties(px4.iris_mission_first_sender_gcs px4.x500_mission_first_sender_gcs px4.x500_mission_in_obstacles_world
                        px4.fleet_of_three_launched_by_hilsim PROPERTIES
     LABELS px4 TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp14550)
 endif()

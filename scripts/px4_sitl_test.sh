@@ -6,7 +6,10 @@
 # (as pymavlink's udpin does): it must reach PX4 itself, upload a mission
 # (takeoff, 15 m square at 10 m, land), arm, and see every item reached.
 #
-# usage: px4_sitl_test.sh HILSIM_BUILD_DIR MODEL [PX4_ENV_FILE]
+# With WORLD=FILE (e.g. obstacles.xml) the vehicle flies in that world
+# (in-process) and the run must end without a collision.
+#
+# usage: [WORLD=FILE] px4_sitl_test.sh HILSIM_BUILD_DIR MODEL [PX4_ENV_FILE]
 # needs HILSIM_PX4_BUILD=<PX4-Autopilot>/build/px4_sitl_default (docs/autopilots/px4.md);
 # without it: exit 77, which ctest reports as skipped, never as passed.
 set -u
@@ -42,11 +45,13 @@ vehicles:
   - {name: uav, model: $model, instance: $instance, companion: none, link: {kind: px4-sitl}}
 ground_stations: []
 YAML
+[ -n "${WORLD:-}" ] && echo "world: {file: $WORLD}" >> scenario.yaml
 node "$src/tools/gcs/mission_gcs.js" --port 14550 --vehicles $((instance + 1)) --side 15 --alt 10 \
   --timeout 150 --land land --reply first > gcs.jsonl 2> gcs.log &
 gcs=$!
 "$build/apps/hilsim" run scenario.yaml > core.txt 2> core.log &
-pids+=("$!")
+core=$!
+pids+=("$core")
 sleep 0.5
 (
   cd px4
@@ -66,4 +71,10 @@ fi
 # the first sender it heard must be PX4's own MAVLink port, not hilsim
 grep -q "heard 127.0.0.1:$((18570 + instance))" gcs.log || { echo "FAIL: the GCS did not hear PX4's port $((18570 + instance))"; exit 1; }
 [ "$(grep -c heard gcs.log)" -eq 1 ] || { echo "FAIL: the GCS heard more than one sender"; exit 1; }
-echo "ok: PX4 SITL flew the mission ($model)"
+if [ -n "${WORLD:-}" ]; then
+  kill -INT "$core" 2>/dev/null
+  wait "$core" 2>/dev/null
+  grep -E "world|impacts" core.txt
+  grep -q "impacts 0," core.txt || { echo "FAIL: a collision in $WORLD"; grep collision core.log | head -5; exit 1; }
+fi
+echo "ok: PX4 SITL flew the mission ($model${WORLD:+ in $WORLD})"
