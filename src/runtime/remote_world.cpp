@@ -85,6 +85,74 @@ std::unique_ptr<RemoteWorldLink> connect_vehicle(const std::string& control_addr
                            "' within " + std::to_string(connect_timeout_s) + " s (is hilsim-world running?)");
 }
 
+WorldControl::WorldControl(const std::string& control_address, double timeout_s)
+    : address_(control_address), timeout_s_(timeout_s) {
+  const auto [host, port] = split_address(control_address);
+  fd_ = connected_udp(host, port);
+}
+
+WorldControl::~WorldControl() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::size_t WorldControl::request(const std::uint8_t* out, std::size_t n, std::uint32_t seq) {
+  if (n == 0) throw std::runtime_error("world " + address_ + ": the request does not fit a datagram");
+  const TimeNs deadline = io::monotonic_now_ns() + s_to_ns(timeout_s_);
+  while (io::monotonic_now_ns() < deadline) {
+    (void)send(fd_, out, n, 0);
+    const std::size_t k = recv_within(fd_, in_, sizeof in_, 0.2);
+    if (k == 0) continue;
+    const auto h = p::decode_header(in_, k);
+    if (!h || h->seq != seq) continue;
+    if (h->type == p::Type::kError) {
+      const auto e = p::decode_error(in_, k);
+      throw std::runtime_error("world " + address_ + ": " + (e ? e->text : std::string("error")));
+    }
+    return k;
+  }
+  throw std::runtime_error("world " + address_ + ": no answer within " + std::to_string(timeout_s_) + " s");
+}
+
+void WorldControl::expect_ack(std::size_t n, const char* what) {
+  const auto h = p::decode_header(in_, n);
+  if (!h || h->type != p::Type::kAck) throw std::runtime_error("world " + address_ + ": " + what + ": no ACK");
+}
+
+p::WorldInfo WorldControl::hello() {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  const std::size_t k = request(out, p::encode_hello(out, seq), seq);
+  const auto info = p::decode_world_info(in_, k);
+  if (!info) throw std::runtime_error("world " + address_ + ": bad WORLD_INFO");
+  return *info;
+}
+
+void WorldControl::create_object(const std::string& yaml) {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  expect_ack(request(out, p::encode_text(out, p::Type::kCreateObject, seq, 0, yaml), seq), "CREATE_OBJECT");
+}
+void WorldControl::delete_object(const std::string& name) {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  expect_ack(request(out, p::encode_text(out, p::Type::kDeleteObject, seq, 0, name), seq), "DELETE_OBJECT");
+}
+void WorldControl::load_world(const std::string& yaml) {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  expect_ack(request(out, p::encode_text(out, p::Type::kLoadWorld, seq, 0, yaml), seq), "LOAD_WORLD");
+}
+void WorldControl::set_sensors(std::uint16_t vehicle, const std::string& yaml) {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  expect_ack(request(out, p::encode_text(out, p::Type::kSetSensors, seq, vehicle, yaml), seq), "SET_SENSORS");
+}
+void WorldControl::drive(const p::DriveObject& pose) {
+  std::uint8_t out[p::kMaxDatagram];
+  const std::uint32_t seq = ++seq_;
+  expect_ack(request(out, p::encode(out, seq, pose), seq), "DRIVE_OBJECT");
+}
+
 RemoteWorldLink::RemoteWorldLink(int fd, std::uint16_t id, double timeout_s, double ground_z)
     : fd_(fd), id_(id), timeout_s_(timeout_s), ground_z_(ground_z) {}
 

@@ -82,6 +82,33 @@ class RemoteWorldLink final : public sim::WorldQuery {
   RemoteWorldStats stats_;
 };
 
+// Requests on a world's control port (a program that drives objects, edits
+// the world or switches sensors). Each waits for the answer; throws
+// std::runtime_error with the server's error text or on no answer.
+class WorldControl {
+ public:
+  explicit WorldControl(const std::string& control_address, double timeout_s = 2.0);
+  ~WorldControl();
+  WorldControl(const WorldControl&) = delete;
+  WorldControl& operator=(const WorldControl&) = delete;
+  world::proto::WorldInfo hello();
+  void create_object(const std::string& object_yaml);
+  void delete_object(const std::string& name);
+  void load_world(const std::string& world_yaml);
+  void set_sensors(std::uint16_t vehicle, const std::string& world_sensors_yaml);
+  void drive(const world::proto::DriveObject& pose);
+
+ private:
+  // send, wait for the answer with the same seq; returns its size in in_
+  std::size_t request(const std::uint8_t* out, std::size_t n, std::uint32_t seq);
+  void expect_ack(std::size_t n, const char* what);
+  std::string address_;
+  int fd_ = -1;
+  double timeout_s_;
+  std::uint32_t seq_ = 100;
+  std::uint8_t in_[world::proto::kMaxDatagram + 1];
+};
+
 // throws std::runtime_error naming the address and what the server said
 std::unique_ptr<RemoteWorldLink> connect_vehicle(const std::string& control_address,
                                                  const world::proto::CreateVehicle& request,

@@ -6,9 +6,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdarg>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "common/config.h"
@@ -179,8 +181,84 @@ void WorldServer::on_control(const std::uint8_t* d, std::size_t n, const void* f
       reply(control_fd_, from, from_len, out, p::encode_ack(out, h->seq, 0));
       return;
     }
+    case p::Type::kCreateObject:
+    case p::Type::kDeleteObject:
+    case p::Type::kLoadWorld:
+    case p::Type::kSetSensors: {
+      const auto t = p::decode_text(d, n);
+      if (!t) {
+        ++stats_.rejected;
+        return;
+      }
+      try {
+        apply_text_request(h->type, h->vehicle, t->text);
+      } catch (const std::exception& e) {
+        send_error(from, from_len, h->seq, 5, std::string(p::type_name(h->type)) + ": " + e.what());
+        return;
+      }
+      reply(control_fd_, from, from_len, out, p::encode_ack(out, h->seq, h->vehicle));
+      return;
+    }
     default:
       ++stats_.rejected;  // channel messages do not belong here
+  }
+}
+
+void WorldServer::apply_text_request(world::proto::Type type, std::uint16_t vehicle, const std::string& text) {
+  namespace p = world::proto;
+  const std::string base = std::filesystem::current_path().string();
+  const world::WorldConfig before = options_.world;
+  auto rebuild_or_restore = [&] {
+    try {
+      rebuild();
+    } catch (...) {
+      options_.world = before;
+      rebuild();
+      throw;
+    }
+  };
+  switch (type) {
+    case p::Type::kCreateObject: {
+      const world::ObjectSpec o = world::read_object_spec(ConfigNode::load_string(text, "CREATE_OBJECT"), base);
+      for (const world::ObjectSpec& x : options_.world.objects)
+        if (x.name == o.name) throw std::runtime_error("an object named '" + o.name + "' exists");
+      options_.world.objects.push_back(o);
+      rebuild_or_restore();
+      log("object '%s' (%s) created", o.name.c_str(), world::object_shape_name(o.shape));
+      return;
+    }
+    case p::Type::kDeleteObject: {
+      auto& objs = options_.world.objects;
+      const auto it =
+          std::find_if(objs.begin(), objs.end(), [&](const world::ObjectSpec& x) { return x.name == text; });
+      if (it == objs.end()) throw std::runtime_error("no object named '" + text + "'");
+      for (const world::SoundSpec& s : options_.world.sounds)
+        if (s.attached_to == text) throw std::runtime_error("sound '" + s.name + "' is attached to '" + text + "'");
+      objs.erase(it);
+      rebuild_or_restore();
+      log("object '%s' deleted", text.c_str());
+      return;
+    }
+    case p::Type::kLoadWorld: {
+      const world::WorldConfig c = world::read_world_config(ConfigNode::load_string(text, "LOAD_WORLD"), base);
+      if (!c.address.empty()) throw std::runtime_error("a served world cannot point at another server");
+      options_.world = c;
+      rebuild_or_restore();
+      log("world loaded: %s", c.file.empty() ? "flat floor" : c.file.c_str());
+      return;
+    }
+    case p::Type::kSetSensors: {
+      if (vehicle >= vehicles_.size()) throw std::runtime_error("no vehicle " + std::to_string(vehicle));
+      Vehicle& v = *vehicles_[vehicle];
+      v.sensors_config = text.empty() ? world::WorldSensorsConfig{}
+                                      : world::read_world_sensors_config(ConfigNode::load_string(text, "SET_SENSORS"),
+                                                                         options_.sim_rate_hz);
+      v.sensors = std::make_unique<world::WorldSensors>(v.sensors_config, options_.sim_rate_hz, *world_);
+      log("vehicle %u '%s': world sensors %s", vehicle, v.name.c_str(), v.sensors->any() ? "set" : "stopped");
+      return;
+    }
+    default:
+      throw std::runtime_error("not a text request");
   }
 }
 

@@ -12,6 +12,10 @@
 // per pose is what the in-process world does, in the same order, so a
 // lockstep run gives the same numbers either way.
 //
+// CREATE_OBJECT / DELETE_OBJECT / LOAD_WORLD rebuild the model too (a failed
+// rebuild restores the previous world and answers ERROR); SET_SENSORS
+// replaces a vehicle's world sensors (empty text stops them).
+//
 // Thread safety: none; one thread calls run_once()/run(). stop() and the
 // stats may be used from others.
 
@@ -79,6 +83,8 @@ class WorldServer {
   void on_control(const std::uint8_t* d, std::size_t n, const void* from, unsigned from_len);
   void on_channel(Vehicle& v, const std::uint8_t* d, std::size_t n, const void* from, unsigned from_len);
   void rebuild();
+  // CREATE_OBJECT, DELETE_OBJECT, LOAD_WORLD, SET_SENSORS; throws what is wrong
+  void apply_text_request(world::proto::Type type, std::uint16_t vehicle, const std::string& text);
   void reply(int fd, const void* to, unsigned to_len, const std::uint8_t* d, std::size_t n);
   void send_error(const void* to, unsigned to_len, std::uint32_t seq, std::uint16_t code, const std::string& text);
   void log(const char* fmt, ...) const __attribute__((format(printf, 2, 3)));

@@ -142,7 +142,7 @@ std::size_t finish(Writer& w) {
   return w.n;
 }
 
-bool known(std::uint8_t t) { return (t >= 1 && t <= 8) || (t >= 16 && t <= 19); }
+bool known(std::uint8_t t) { return (t >= 1 && t <= 12) || (t >= 16 && t <= 19); }
 
 }  // namespace
 
@@ -164,6 +164,14 @@ const char* type_name(Type t) {
       return "ERROR";
     case Type::kDriveObject:
       return "DRIVE_OBJECT";
+    case Type::kCreateObject:
+      return "CREATE_OBJECT";
+    case Type::kDeleteObject:
+      return "DELETE_OBJECT";
+    case Type::kLoadWorld:
+      return "LOAD_WORLD";
+    case Type::kSetSensors:
+      return "SET_SENSORS";
     case Type::kPose:
       return "POSE";
     case Type::kReaction:
@@ -267,6 +275,20 @@ std::size_t encode(std::uint8_t* out, std::uint32_t seq, const DriveObject& m) {
   w.vec(m.v_ned_m_s);
   w.vec(m.omega_body_rad_s);
   return finish(w);
+}
+std::size_t encode_text(std::uint8_t* out, Type type, std::uint32_t seq, std::uint16_t vehicle,
+                        const std::string& text) {
+  if (text.size() > kMaxDatagram - kHeaderSize - 2) return 0;
+  Writer w = start(out, type, vehicle, seq);
+  w.blob(text);
+  return finish(w);
+}
+std::optional<TextRequest> decode_text(const std::uint8_t* d, std::size_t len) {
+  Reader r{d, len};
+  TextRequest m;
+  m.text = r.blob();
+  if (!r.done()) return std::nullopt;
+  return m;
 }
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, std::uint16_t vehicle, const Pose& m) {
   Writer w = start(out, Type::kPose, vehicle, seq);

@@ -9,7 +9,8 @@
 //                      vehicle u16, seq u32, payload length u16, reserved u16 (0)
 // Control port (default UDP 14700): HELLO -> WORLD_INFO, CREATE_VEHICLE ->
 // VEHICLE_CREATED (with the vehicle's channel port) or ERROR, DELETE_VEHICLE
-// -> ACK, DRIVE_OBJECT (a driven object's pose) -> ACK.
+// -> ACK, DRIVE_OBJECT (a driven object's pose) -> ACK, CREATE_OBJECT /
+// DELETE_OBJECT / LOAD_WORLD / SET_SENSORS (YAML text) -> ACK or ERROR.
 // Vehicle channel (one UDP port per vehicle, one peer): POSE in (sim time,
 // state, seq increasing), and for each pose, stamped with its seq: an EVENT
 // per collision episode that began or ended, SENSORS when world sensors
@@ -47,6 +48,10 @@ enum class Type : std::uint8_t {
   kAck = 6,
   kError = 7,
   kDriveObject = 8,
+  kCreateObject = 9,  // YAML of one world.objects entry
+  kDeleteObject = 10,  // name
+  kLoadWorld = 11,  // YAML of a world: section (the vehicles stay)
+  kSetSensors = 12,  // YAML of a vehicle's world_sensors: section; empty: stop them
   kPose = 16,
   kReaction = 17,
   kEvent = 18,
@@ -118,7 +123,13 @@ struct Event {
   double approach_speed_m_s = 0, impulse_n_s = 0;
 };
 
+// a YAML text request (CREATE_OBJECT, DELETE_OBJECT, LOAD_WORLD, SET_SENSORS)
+struct TextRequest {
+  std::string text;
+};
+
 // encoders write header + payload into out (kMaxDatagram bytes) and return the size
+// (0 when it does not fit a datagram)
 std::size_t encode_hello(std::uint8_t* out, std::uint32_t seq);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, const WorldInfo& m);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, const CreateVehicle& m);
@@ -127,6 +138,8 @@ std::size_t encode_delete(std::uint8_t* out, std::uint32_t seq, std::uint16_t ve
 std::size_t encode_ack(std::uint8_t* out, std::uint32_t seq, std::uint16_t vehicle);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, const Error& m);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, const DriveObject& m);
+std::size_t encode_text(std::uint8_t* out, Type type, std::uint32_t seq, std::uint16_t vehicle,
+                        const std::string& text);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, std::uint16_t vehicle, const Pose& m);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, std::uint16_t vehicle, const Reaction& m);
 std::size_t encode(std::uint8_t* out, std::uint32_t seq, std::uint16_t vehicle, const Event& m);
@@ -140,6 +153,7 @@ std::optional<CreateVehicle> decode_create_vehicle(const std::uint8_t* d, std::s
 std::optional<VehicleCreated> decode_vehicle_created(const std::uint8_t* d, std::size_t len);
 std::optional<Error> decode_error(const std::uint8_t* d, std::size_t len);
 std::optional<DriveObject> decode_drive_object(const std::uint8_t* d, std::size_t len);
+std::optional<TextRequest> decode_text(const std::uint8_t* d, std::size_t len);
 std::optional<Pose> decode_pose(const std::uint8_t* d, std::size_t len);
 std::optional<Reaction> decode_reaction(const std::uint8_t* d, std::size_t len);
 std::optional<Event> decode_event(const std::uint8_t* d, std::size_t len);

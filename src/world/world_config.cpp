@@ -134,6 +134,11 @@ const char* object_shape_name(ObjectSpec::Shape shape) {
   return "?";
 }
 
+ObjectSpec read_object_spec(const ConfigNode& node, const std::string& base_dir) {
+  if (!node.is_map()) node.fail("expected a map describing an object (name, shape, ...)");
+  return read_object(node, base_dir);
+}
+
 std::string find_world_file(const std::string& name_or_path, const std::string& base_dir) {
   const ConfigNode n = ConfigNode::load_string("file: '" + name_or_path + "'", "world");
   return resolve(n, "file", base_dir, "world file");

@@ -104,6 +104,9 @@ const char* object_shape_name(ObjectSpec::Shape shape);
 // ConfigError naming file, line and key.
 WorldConfig read_world_config(const ConfigNode& node, const std::string& base_dir);
 
+// one entry of `objects:` (as read_world_config reads it)
+ObjectSpec read_object_spec(const ConfigNode& node, const std::string& base_dir);
+
 // a world file by name or path, as read_world_config resolves `file`
 std::string find_world_file(const std::string& name_or_path, const std::string& base_dir);
 

@@ -58,10 +58,15 @@ WorldSensorsConfig read_world_sensors_config(const ConfigNode& node, double sim_
   }
   const ConfigNode l = node["lidar"];
   if (l.defined()) {
-    l.expect_keys({"beams", "fov_deg", "rate_hz", "min_m", "max_m", "noise_m", "position_frd_m"});
+    l.expect_keys(
+        {"beams", "fov_deg", "layers", "vertical_fov_deg", "rate_hz", "min_m", "max_m", "noise_m", "position_frd_m"});
     c.lidar.enabled = true;
     c.lidar.beams = static_cast<int>(l.get_int("beams", c.lidar.beams, 1, WorldSensorOutputs::kMaxSectors));
     c.lidar.fov_deg = l.get_double("fov_deg", c.lidar.fov_deg, 1.0, 360.0);
+    c.lidar.layers = static_cast<int>(l.get_int("layers", 1, 1, 64));
+    c.lidar.vertical_fov_deg = l.get_double("vertical_fov_deg", 0.0, 0.0, 180.0);
+    if (c.lidar.layers > 1 && !(c.lidar.vertical_fov_deg > 0))
+      l["layers"].fail("a lidar with several layers needs vertical_fov_deg > 0");
     c.lidar.rate_hz = rate(l, c.lidar.rate_hz, sim_rate_hz);
     c.lidar.min_m = l.get_double("min_m", c.lidar.min_m, 0.0, 1e4);
     c.lidar.max_m = l.get_double("max_m", c.lidar.max_m, c.lidar.min_m + 1e-3, 655.0);
@@ -149,9 +154,17 @@ const WorldSensorOutputs& WorldSensors::update(std::uint64_t step, TimeNs t_ns, 
     const double width = l.fov_deg / l.beams;
     for (int k = 0; k < l.beams; ++k) {
       const double a = yaw + (-0.5 * l.fov_deg + (k + 0.5) * width) * kDegToRad;
-      const auto hit = view.raycast(origin, Vec3(std::cos(a), std::sin(a), 0.0), l.max_m);
+      double best = -1.0;
+      for (int j = 0; j < l.layers; ++j) {
+        // elevation, up positive; NED z is down
+        const double el =
+            l.layers > 1 ? (-0.5 * l.vertical_fov_deg + l.vertical_fov_deg * j / (l.layers - 1)) * kDegToRad : 0.0;
+        const auto hit =
+            view.raycast(origin, Vec3(std::cos(a) * std::cos(el), std::sin(a) * std::cos(el), -std::sin(el)), l.max_m);
+        if (hit && *hit >= l.min_m && (best < 0 || *hit < best)) best = *hit;
+      }
       out_.lidar_m[static_cast<std::size_t>(k)] =
-          hit && *hit >= l.min_m ? std::clamp(*hit + rng_.gaussian(l.noise_m), l.min_m, l.max_m) : -1.0;
+          best >= 0 ? std::clamp(best + rng_.gaussian(l.noise_m), l.min_m, l.max_m) : -1.0;
     }
   }
   out_.microphone_updated = config_.microphone.enabled && due(step, config_.microphone.rate_hz);

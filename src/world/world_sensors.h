@@ -6,8 +6,10 @@
 //
 //   ranges      rangefinders / ultrasound in any direction: the shortest of
 //               `rays` rays (the axis and the rest spread evenly over the cone)
-//   lidar       a horizontal scan of `beams` rays over `fov_deg`, reported
-//               in sectors as OBSTACLE_DISTANCE does (72 at most)
+//   lidar       a scan of `beams` x `layers` rays over `fov_deg` (level with
+//               the horizon, turning with the heading) and `vertical_fov_deg`,
+//               reported in sectors as OBSTACLE_DISTANCE does (72 at most):
+//               each sector's nearest return over its layers
 //   microphone  intensity (W/m^2) of every sound source at the vehicle
 //   areas       inside/outside each of the world's areas, with enter/exit events
 //   detector    distance to the nearest object tagged `tag` within range_m,
@@ -17,7 +19,8 @@
 //   ranges: [{name: front, direction_frd: [1, 0, 0], position_frd_m: [0.1, 0, 0],
 //             min_m: 0.2, max_m: 20, cone_deg: 0, rays: 1, rate_hz: 20, noise_m: 0.01,
 //             type: laser | ultrasound}]
-//   lidar: {beams: 72, fov_deg: 360, rate_hz: 10, min_m: 0.2, max_m: 30, noise_m: 0.02}
+//   lidar: {beams: 72, fov_deg: 360, layers: 1, vertical_fov_deg: 0, rate_hz: 10, min_m: 0.2, max_m: 30,
+//           noise_m: 0.02}
 //   microphone: {rate_hz: 10, noise_fraction: 0.02}
 //   areas: {rate_hz: 10}
 //   detector: {tag: mine, range_m: 3, rate_hz: 10}
@@ -54,6 +57,8 @@ struct LidarConfig {
   bool enabled = false;
   int beams = 72;  // sectors reported (<= 72)
   double fov_deg = 360.0;  // centred on the nose
+  int layers = 1;  // a 3D lidar: layers spread over vertical_fov_deg; a sector reports its nearest return
+  double vertical_fov_deg = 0.0;  // centred on the horizon
   double rate_hz = 10.0;
   double min_m = 0.2, max_m = 30.0;
   double noise_m = 0.02;

@@ -269,3 +269,67 @@ TEST(WorldCore, ARotorDiscThatStrikesAnObstacleBreaksWhenThePresetSaysSo) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(RemoteWorld, TheControlPortCreatesDrivesAndDeletesObjectsLoadsWorldsAndSetsSensors) {
+  ServerThread server(obstacles_world());
+  world::proto::CreateVehicle req;
+  req.name = "probe";
+  req.model = "x500";
+  req.p_ned_m = Vec3(5, -5, -10);
+  auto link = connect_vehicle(server.address(), req);
+  WorldControl ctl(server.address());
+  const sim::RigidBodyState hover{Vec3(5, -5, -10), Vec3::Zero(), Quat::Identity(), Vec3::Zero()};
+  TimeNs t = 0;
+  auto ground = [&] {
+    t += 4 * kNsPerMs;
+    link->exchange(t, hover, true);
+    return link->ground_z_below_ned_m(hover.p_ned_m);
+  };
+  EXPECT_NEAR(ground(), 0.0, 1e-9);
+  EXPECT_EQ(ctl.hello().vehicles, 1);
+
+  // a 2 m box under the vehicle: the ground below is its top
+  ctl.create_object("{name: crate, shape: box, size_m: [2, 2, 2], position_ned_m: [5, -5, -1]}");
+  EXPECT_NEAR(ground(), -2.0, 1e-9);
+  try {
+    ctl.create_object("{name: crate, shape: box, size_m: [1, 1, 1]}");
+    FAIL() << "a duplicate name was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exists"), std::string::npos) << e.what();
+  }
+  ctl.delete_object("crate");
+  EXPECT_NEAR(ground(), 0.0, 1e-9);
+
+  // a driven disc, moved under the vehicle from outside
+  ctl.create_object(
+      "{name: lift, shape: cylinder, radius_m: 1, height_m: 0.2, position_ned_m: [0, 0, -0.1], driven: true}");
+  EXPECT_NEAR(ground(), 0.0, 1e-9);
+  world::proto::DriveObject d;
+  d.name = "lift";
+  d.p_ned_m = Vec3(5, -5, -4.1);
+  ctl.drive(d);
+  EXPECT_NEAR(ground(), -4.2, 1e-9);
+  EXPECT_THROW(
+      ctl.drive(world::proto::DriveObject{"ghost", 0, Vec3::Zero(), Quat::Identity(), Vec3::Zero(), Vec3::Zero()}),
+      std::runtime_error);
+
+  // world sensors switched on from outside: SENSORS arrive
+  ctl.set_sensors(link->vehicle_id(), "ranges: [{direction_frd: [0, 0, 1], rate_hz: 250, noise_m: 0, max_m: 40}]");
+  ground();
+  ground();
+  EXPECT_GE(link->stats().sensors, 1u);
+  EXPECT_TRUE(link->sensors().ranges[0].valid);
+  EXPECT_NEAR(link->sensors().ranges[0].distance_m, 10.0 - 4.2, 1e-6);
+
+  // another world: the platform's spot is open ground now
+  ctl.load_world("{file: flat.xml}");
+  EXPECT_NEAR(ground(), 0.0, 1e-9);
+  EXPECT_THROW(ctl.load_world("{file: nowhere.xml}"), std::runtime_error);
+  EXPECT_NEAR(ground(), 0.0, 1e-9) << "a failed load keeps the world that was";
+}
+
+}  // namespace
+}  // namespace hilsim::runtime

@@ -41,6 +41,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)proto::decode_sensors(data, size, o);
       break;
     }
+    case proto::Type::kCreateObject:
+    case proto::Type::kDeleteObject:
+    case proto::Type::kLoadWorld:
+    case proto::Type::kSetSensors:
+      (void)proto::decode_text(data, size);
+      break;
     default:
       break;
   }

@@ -129,6 +129,25 @@ TEST(WorldSensors, LidarSectorsAndAreaEventsAndMicrophoneAndDetector) {
   EXPECT_FALSE(s.outputs().detected);
 }
 
+TEST(WorldSensors, ALayeredLidarSeesWhatALevelScanPassesOver) {
+  Rig rig(obstacles());
+  WorldSensorsConfig c;
+  c.lidar.enabled = true;
+  c.lidar.beams = 72;
+  c.lidar.noise_m = 0;
+  c.lidar.rate_hz = 250;
+  WorldSensors level(c, 250, *rig.world);
+  c.lidar.layers = 16;
+  c.lidar.vertical_fov_deg = 30;
+  WorldSensors layered(c, 250, *rig.world);
+  // 6 m above the floor, 10 m west of wall_east (4 m high): the level beam passes over it
+  const auto x = at(Vec3(0, 10, -6));
+  EXPECT_LT(level.update(0, 0, x, *rig.view).lidar_m[54], 0.0);
+  const double d = layered.update(0, 0, x, *rig.view).lidar_m[54];
+  ASSERT_GT(d, 0.0);
+  EXPECT_NEAR(d, std::hypot(9.8, 2.0), 0.5) << "the lower layers reach the wall's top edge";
+}
+
 TEST(WorldSensors, ConfigErrorsNameTheKey) {
   const ConfigNode bad = ConfigNode::load_string("ranges:\n  - {rate_hz: 7}\n", "v.yaml");
   try {

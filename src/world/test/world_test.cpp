@@ -223,3 +223,50 @@ TEST(World, OtherVehiclesCollideOnlyWhenAsked) {
 
 }  // namespace
 }  // namespace hilsim::world
+
+namespace hilsim::world {
+namespace {
+
+// a unit cube as a binary STL, written by the test
+std::string write_cube_stl() {
+  const std::string path = testing::TempDir() + "/cube.stl";
+  std::ofstream out(path, std::ios::binary);
+  const float v[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  const char header[80] = {};
+  out.write(header, 80);
+  const std::uint32_t n = 12;
+  out.write(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : f) {
+    const float normal[3] = {0, 0, 0};
+    out.write(reinterpret_cast<const char*>(normal), 12);
+    for (int k : t) out.write(reinterpret_cast<const char*>(v[k]), 12);
+    const std::uint16_t attr = 0;
+    out.write(reinterpret_cast<const char*>(&attr), 2);
+  }
+  return path;
+}
+
+TEST(World, MeshObjectsFromAnStlFileAreSolidAndScaled) {
+  WorldConfig c = config_for("flat.xml");
+  ObjectSpec m;
+  m.name = "block";
+  m.shape = ObjectSpec::Shape::kMesh;
+  m.mesh_file = write_cube_stl();
+  m.mesh_scale = 2.0;  // a 2 m cube, its corner at the object's origin, z up
+  m.position_ned_m = Vec3(10, 10, 0);
+  c.objects.push_back(m);
+  const World w(c, {x500_at("a", Vec3(0, 0, -5))});
+  auto view = w.make_view(0);
+  // the cube spans north 10..12 (FLU y is west: east 8..10), 2 m high
+  EXPECT_NEAR(view->ground_z_ned_m(11, 9), -2.0, 1e-6);
+  EXPECT_EQ(w.geom_label(view->last_hit_geom()), "block");
+  EXPECT_NEAR(view->ground_z_ned_m(11, 11), 0.0, 1e-6);
+  // a vehicle in it has contacts
+  view->set_vehicle_state(0, sim::RigidBodyState{Vec3(11, 9, -1.2), Vec3::Zero(), Quat::Identity(), Vec3::Zero()});
+  EXPECT_GT(view->collide(), 0);
+}
+
+}  // namespace
+}  // namespace hilsim::world
