@@ -10,7 +10,7 @@ packages=(
   clang libclang-rt-14-dev clang-format clang-tidy
   libeigen3-dev libgeographiclib-dev libyaml-cpp-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-  libmujoco-dev
+  libmujoco-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   python3 python3-matplotlib python3-numpy
   socat
 )

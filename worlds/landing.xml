@@ -1,8 +1,10 @@
 <!-- hilsim world: the case study's landing field (paper §6). A pad of
-     concentric black and white rings 2 m across at the origin, lying on the
-     ground, and a few distractors: a black disc, a white square mat, crates.
-     MuJoCo MJCF, world frame ENU (x east, y north, z up), metres. The rings
-     are visual only (contype/conaffinity 0): the ground carries a vehicle. -->
+     concentric black and white rings 2 m across (rings 0.2 m wide, the
+     outermost and the centre black) on a 2 m white square at the origin,
+     and a few distractors: a black disc, a white square mat, crates.
+     MuJoCo MJCF, world frame ENU (x east, y north, z up), metres. The pad is
+     one textured plane (pad_rings.png), visual only (contype/conaffinity 0):
+     the ground carries a vehicle. -->
 <mujoco model="landing">
   <visual>
     <global offwidth="1280" offheight="720"/>
@@ -16,6 +18,8 @@
     <material name="black" rgba="0.05 0.05 0.05 1" specular="0" shininess="0"/>
     <material name="white" rgba="0.95 0.95 0.95 1" specular="0" shininess="0"/>
     <material name="wood" rgba="0.6 0.45 0.25 1"/>
+    <texture name="pad_rings" type="2d" file="pad_rings.png"/>
+    <material name="pad_rings" texture="pad_rings" texrepeat="1 1" specular="0" shininess="0"/>
   </asset>
   <default>
     <default class="pad">
@@ -25,14 +29,8 @@
   <worldbody>
     <light name="sun" directional="true" castshadow="true" pos="0 0 60" dir="-0.3 -0.2 -1" diffuse="0.7 0.7 0.7"/>
     <geom name="floor" type="plane" size="500 500 0.1" material="grass"/>
-    <!-- the pad: rings of 0.2 m, outermost black, each disc 1 mm above the one below -->
-    <body name="pad" pos="0 0 0">
-      <geom name="pad_r100" class="pad" size="1.0 0.001" pos="0 0 0.001" material="black"/>
-      <geom name="pad_r080" class="pad" size="0.8 0.001" pos="0 0 0.002" material="white"/>
-      <geom name="pad_r060" class="pad" size="0.6 0.001" pos="0 0 0.003" material="black"/>
-      <geom name="pad_r040" class="pad" size="0.4 0.001" pos="0 0 0.004" material="white"/>
-      <geom name="pad_r020" class="pad" size="0.2 0.001" pos="0 0 0.005" material="black"/>
-    </body>
+    <!-- the pad: a 2 x 2 m plane 2 mm above the floor, centred on the origin -->
+    <geom name="pad" type="plane" size="1 1 0.01" pos="0 0 0.002" material="pad_rings" contype="0" conaffinity="0"/>
     <!-- distractors -->
     <geom name="black_disc" class="pad" size="0.7 0.001" pos="-7 5 0.001" material="black"/>
     <geom name="white_mat" type="box" size="0.9 0.9 0.001" pos="6 -6 0.001" material="white" contype="0" conaffinity="0"/>

@@ -1,0 +1,99 @@
+#include "render/camera_model.h"
+
+#include <cmath>
+
+#include "math/rotation.h"
+
+namespace hilsim::render {
+namespace {
+
+Vec3 vec3(const ConfigNode& n, const std::string& key, const Vec3& fallback) {
+  if (!n.has(key)) return fallback;
+  const std::vector<double> v = n.get_vector(key, 3, {});
+  return Vec3(v[0], v[1], v[2]);
+}
+
+Mat3 rot(const Vec3& rpy_deg) {
+  return quat_from_euler({rpy_deg.x() * kDegToRad, rpy_deg.y() * kDegToRad, rpy_deg.z() * kDegToRad})
+      .toRotationMatrix();
+}
+
+}  // namespace
+
+CameraConfig with_fov(CameraConfig c, double vertical_fov_deg) {
+  c.fy = 0.5 * c.height / std::tan(0.5 * vertical_fov_deg * kDegToRad);
+  c.fx = c.fy;
+  c.cx = 0.5 * c.width;
+  c.cy = 0.5 * c.height;
+  return c;
+}
+
+CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
+  n.expect_keys({"name", "width", "height", "fov_deg", "fx", "fy", "cx", "cy", "rate_hz", "position_frd_m", "rpy_deg",
+                 "gimbal", "depth", "near_m", "far_m"});
+  CameraConfig c;
+  c.name = n.get_string("name", c.name);
+  c.width = static_cast<int>(n.get_int("width", c.width, 16, 4096));
+  c.height = static_cast<int>(n.get_int("height", c.height, 16, 4096));
+  if (n.has("fx") || n.has("fy")) {
+    if (n.has("fov_deg")) n["fov_deg"].fail("give fov_deg or fx/fy/cx/cy, not both");
+    c.fx = n.require_double("fx", 1.0, 1e6);
+    c.fy = n.get_double("fy", c.fx, 1.0, 1e6);
+    if (std::abs(c.fx - c.fy) > 1e-6 * c.fx) n["fy"].fail("the renderer has square pixels: fy must equal fx");
+    c.cx = n.get_double("cx", 0.5 * c.width, 0.0, c.width);
+    c.cy = n.get_double("cy", 0.5 * c.height, 0.0, c.height);
+  } else {
+    c = with_fov(c, n.get_double("fov_deg", 60.0, 1.0, 170.0));
+  }
+  c.rate_hz = n.get_double("rate_hz", c.rate_hz, 0.1, sim_rate_hz);
+  const double ratio = sim_rate_hz / c.rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9)
+    n["rate_hz"].fail("the sim rate (" + std::to_string(sim_rate_hz) + " Hz) must be a whole multiple of it");
+  c.position_frd_m = vec3(n, "position_frd_m", c.position_frd_m);
+  c.rpy_deg = vec3(n, "rpy_deg", c.rpy_deg);
+  const ConfigNode g = n["gimbal"];
+  if (g.defined()) {
+    g.expect_keys({"mode", "roll_deg", "pitch_deg", "yaw_deg"});
+    c.stabilized = g.get_choice("mode", "stabilized", {"fixed", "stabilized"}) == "stabilized";
+    c.gimbal_rpy_deg = Vec3(g.get_double("roll_deg", 0, -180, 180), g.get_double("pitch_deg", -90, -180, 180),
+                            g.get_double("yaw_deg", 0, -180, 180));
+  }
+  const std::string depth = n.get_choice("depth", "none", {"none", "float32", "uint16_mm"});
+  c.depth = depth == "none" ? DepthFormat::kNone : depth == "float32" ? DepthFormat::kFloat32 : DepthFormat::kUint16Mm;
+  c.near_m = n.get_double("near_m", c.near_m, 1e-4, 100.0);
+  c.far_m = n.get_double("far_m", c.far_m, c.near_m * 2, 1e6);
+  return c;
+}
+
+std::vector<CameraConfig> read_cameras(const ConfigNode& list, double sim_rate_hz) {
+  std::vector<CameraConfig> out;
+  if (!list.defined()) return out;
+  if (!list.is_sequence() || list.size() > 8) list.fail("expected a list of at most 8 cameras");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    out.push_back(read_camera_config(list[i], sim_rate_hz));
+    for (std::size_t j = 0; j + 1 < out.size(); ++j)
+      if (out[j].name == out.back().name) list[i]["name"].fail("duplicate camera name '" + out.back().name + "'");
+  }
+  return out;
+}
+
+Mat3 camera_rotation_ned(const CameraConfig& c, const Quat& q_ned_body) {
+  const Mat3 R = q_ned_body.normalized().toRotationMatrix();
+  if (!c.stabilized) return R * rot(c.rpy_deg);
+  // hold roll and pitch in the Earth frame, yaw relative to the heading
+  const double heading = std::atan2(R(1, 0), R(0, 0));
+  return rot(Vec3(c.gimbal_rpy_deg.x(), c.gimbal_rpy_deg.y(), c.gimbal_rpy_deg.z() + heading / kDegToRad));
+}
+
+Vec3 camera_position_ned(const CameraConfig& c, const Vec3& p, const Quat& q) {
+  return p + q.normalized() * c.position_frd_m;
+}
+
+std::optional<Eigen::Vector2d> project(const CameraConfig& c, const Vec3& cam_p, const Mat3& R_ned_cam,
+                                       const Vec3& pt) {
+  const Vec3 x = R_ned_cam.transpose() * (pt - cam_p);
+  if (x.x() <= 1e-9) return std::nullopt;
+  return Eigen::Vector2d(c.cx + c.fx * x.y() / x.x(), c.cy + c.fy * x.z() / x.x());
+}
+
+}  // namespace hilsim::render

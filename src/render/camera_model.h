@@ -1,0 +1,60 @@
+#pragma once
+// A simulated camera's model: what it sees (resolution, intrinsics), where it
+// sits on the vehicle and how it points (a fixed mount, or a gimbal that
+// holds an Earth-frame attitude), and what it delivers (RGB, depth), and the
+// pinhole geometry that goes with it — pure math, no rendering.
+//
+// Frames: the camera frame is x along the optical axis, y right, z down in
+// the image (FRD-like, so a mount of rpy (0, -90, 0) deg looks straight
+// down). Pixel (u, v): u to the right, v down, origin at the top-left
+// corner of the top-left pixel; a camera point (x, y, z) projects to
+//   u = cx + fx y / x,   v = cy + fy z / x.
+//
+// Scenario keys, per vehicle (`cameras:`):
+//   - {name: down, width: 640, height: 480, fov_deg: 60 (vertical) | fx/fy/cx/cy,
+//      rate_hz: 15, position_frd_m: [0, 0, 0.1], rpy_deg: [0, -90, 0],
+//      gimbal: {mode: fixed | stabilized, pitch_deg: -90, roll_deg: 0, yaw_deg: 0 (relative to the heading)},
+//      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300}
+//
+// Thread safety: plain values and pure functions.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config.h"
+#include "math/types.h"
+
+namespace hilsim::render {
+
+enum class DepthFormat { kNone, kFloat32, kUint16Mm };
+
+struct CameraConfig {
+  std::string name = "camera";
+  int width = 640, height = 480;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels (from fov_deg when not given)
+  double rate_hz = 15.0;
+  Vec3 position_frd_m = Vec3(0, 0, 0.1);
+  Vec3 rpy_deg = Vec3(0, -90, 0);  // mount, body axes (fixed mode)
+  bool stabilized = false;  // gimbal: hold gimbal_rpy_deg in NED, yaw relative to the vehicle's heading
+  Vec3 gimbal_rpy_deg = Vec3(0, -90, 0);
+  DepthFormat depth = DepthFormat::kNone;
+  double near_m = 0.05, far_m = 300.0;
+};
+
+// vertical field of view -> focal length in pixels (square pixels, centred)
+CameraConfig with_fov(CameraConfig c, double vertical_fov_deg);
+// throws ConfigError naming file, line and key; rate must divide sim_rate_hz
+CameraConfig read_camera_config(const ConfigNode& node, double sim_rate_hz);
+std::vector<CameraConfig> read_cameras(const ConfigNode& list, double sim_rate_hz);
+
+// camera attitude in NED for a vehicle attitude (mount or gimbal)
+Mat3 camera_rotation_ned(const CameraConfig& c, const Quat& q_ned_body);
+Vec3 camera_position_ned(const CameraConfig& c, const Vec3& p_ned_m, const Quat& q_ned_body);
+
+// pixel of a NED point, nullopt when behind the camera
+std::optional<Eigen::Vector2d> project(const CameraConfig& c, const Vec3& cam_p_ned, const Mat3& R_ned_cam,
+                                       const Vec3& point_ned);
+
+}  // namespace hilsim::render

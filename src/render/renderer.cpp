@@ -1,0 +1,212 @@
+#include "render/renderer.h"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/gl.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "io_free_clock.h"
+#include "math/rotation.h"
+
+namespace hilsim::render {
+namespace {
+
+Quat mj_quat(const Mat3& R_enu) {
+  Quat q(R_enu);
+  q.normalize();
+  return q;
+}
+
+}  // namespace
+
+GlContext::GlContext() {
+  auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  EGLDisplay dpy = EGL_NO_DISPLAY;
+  // a GPU's EGL device first when the driver has one, else Mesa's surfaceless platform
+  if (get_display) dpy = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (dpy == EGL_NO_DISPLAY) dpy = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+  EGLint major = 0, minor = 0;
+  if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor))
+    throw RenderError("render: no EGL display (install libegl-mesa0 and libgl1-mesa-dri for software rendering)");
+  if (!eglBindAPI(EGL_OPENGL_API)) throw RenderError("render: this EGL has no desktop OpenGL");
+  const EGLint attrs[] = {
+      EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_DEPTH_SIZE, 24,
+      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,  EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint n = 0;
+  eglChooseConfig(dpy, attrs, &config, 1, &n);
+  EGLContext ctx = eglCreateContext(dpy, n > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, nullptr);
+  if (ctx == EGL_NO_CONTEXT)
+    throw RenderError("render: cannot create an OpenGL context (EGL error " + std::to_string(eglGetError()) + ")");
+  if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
+    eglDestroyContext(dpy, ctx);
+    throw RenderError("render: cannot make the OpenGL context current (surfaceless EGL missing?)");
+  }
+  display_ = dpy;
+  context_ = ctx;
+  if (const GLubyte* r = glGetString(GL_RENDERER)) renderer_ = reinterpret_cast<const char*>(r);
+}
+
+GlContext::~GlContext() {
+  if (display_) {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_) eglDestroyContext(display_, context_);
+  }
+}
+
+struct SceneRenderer::Impl {
+  const world::World& world;
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  mjvScene scene;
+  mjvOption option;
+  mjvCamera camera;
+  mjrContext context;
+  std::vector<float> raw_depth;
+  std::vector<std::uint8_t> rgb_up;  // bottom-up as MuJoCo reads it
+  std::uint64_t frames = 0;
+
+  explicit Impl(const world::World& w) : world(w) {}
+};
+
+SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_height)
+    : impl_(std::make_unique<Impl>(world)) {
+  Impl& s = *impl_;
+  s.model = mj_copyModel(nullptr, world.model());
+  if (!s.model) throw RenderError("render: cannot copy the world's model");
+  // the offscreen buffer holds the largest camera; no multisampling on llvmpipe
+  s.model->vis.global.offwidth = std::max(s.model->vis.global.offwidth, max_width);
+  s.model->vis.global.offheight = std::max(s.model->vis.global.offheight, max_height);
+  s.model->vis.quality.offsamples = 0;
+  s.data = mj_makeData(s.model);
+  mj_forward(s.model, s.data);
+  mjv_defaultScene(&s.scene);
+  mjv_defaultOption(&s.option);
+  mjv_defaultCamera(&s.camera);
+  mjr_defaultContext(&s.context);
+  for (int g = 0; g < mjNGROUP; ++g) s.option.geomgroup[g] = 1;  // vehicles (group 5) too
+  mjv_makeScene(s.model, &s.scene, 4000);
+  mjr_makeContext(s.model, &s.context, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &s.context);
+  if (s.context.currentBuffer != mjFB_OFFSCREEN) throw RenderError("render: no offscreen framebuffer");
+}
+
+SceneRenderer::~SceneRenderer() {
+  Impl& s = *impl_;
+  mjr_freeContext(&s.context);
+  mjv_freeScene(&s.scene);
+  if (s.data) mj_deleteData(s.data);
+  if (s.model) mj_deleteModel(s.model);
+}
+
+void SceneRenderer::render(const CameraConfig& c, std::uint16_t camera_index, std::size_t vehicle, TimeNs t_ns,
+                           const sim::RigidBodyState& x, Frame& out) {
+  const TimeNs t0 = render_clock_ns();
+  Impl& s = *impl_;
+  const world::World& w = s.world;
+  const mjModel* m = s.model;
+  // pose every vehicle (this one exactly) and every object at t
+  for (std::size_t i = 0; i < w.vehicle_count(); ++i) {
+    const int mocap = m->body_mocapid[w.vehicle_body(i)];
+    if (mocap < 0) continue;
+    Vec3 p;
+    Quat q;
+    if (i == vehicle) {
+      p = x.p_ned_m;
+      q = x.q_ned_body;
+    } else {
+      const world::PoseStamp ps = w.vehicle_pose(i);
+      p = ps.p_ned_m;
+      q = ps.q_ned_body;
+    }
+    const Vec3 pe = world::enu_from_ned(p);
+    const Quat qe = mj_quat(world::enu_rotation_from_ned(q.normalized().toRotationMatrix()));
+    for (int k = 0; k < 3; ++k) s.data->mocap_pos[3 * mocap + k] = pe[k];
+    s.data->mocap_quat[4 * mocap] = qe.w();
+    s.data->mocap_quat[4 * mocap + 1] = qe.x();
+    s.data->mocap_quat[4 * mocap + 2] = qe.y();
+    s.data->mocap_quat[4 * mocap + 3] = qe.z();
+  }
+  static const Mat3 flu_to_frd = Vec3(1, -1, -1).asDiagonal();
+  for (std::size_t i = 0; i < w.object_count(); ++i) {
+    const int mocap = m->body_mocapid[w.body_of_object(i)];
+    if (mocap < 0) continue;
+    const world::PoseStamp ps = w.object_pose(i, t_ns);
+    const Vec3 pe = world::enu_from_ned(ps.p_ned_m);
+    const Quat qe = mj_quat(world::enu_rotation_from_ned(ps.q_ned_body.normalized().toRotationMatrix()) * flu_to_frd);
+    for (int k = 0; k < 3; ++k) s.data->mocap_pos[3 * mocap + k] = pe[k];
+    s.data->mocap_quat[4 * mocap] = qe.w();
+    s.data->mocap_quat[4 * mocap + 1] = qe.x();
+    s.data->mocap_quat[4 * mocap + 2] = qe.y();
+    s.data->mocap_quat[4 * mocap + 3] = qe.z();
+  }
+  mj_kinematics(m, s.data);
+  mjv_updateScene(m, s.data, &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
+
+  // the camera: pose from the vehicle and mount/gimbal, frustum from the intrinsics
+  const Vec3 cam_p = camera_position_ned(c, x.p_ned_m, x.q_ned_body);
+  const Mat3 R = camera_rotation_ned(c, x.q_ned_body);
+  const Vec3 pos = world::enu_from_ned(cam_p);
+  const Vec3 fwd = world::enu_from_ned(R * Vec3::UnitX());
+  const Vec3 up = world::enu_from_ned(R * Vec3(0, 0, -1));
+  const double n = c.near_m, f = c.far_m;
+  for (int e = 0; e < 2; ++e) {
+    mjvGLCamera& g = s.scene.camera[e];
+    for (int k = 0; k < 3; ++k) {
+      g.pos[k] = static_cast<float>(pos[k]);
+      g.forward[k] = static_cast<float>(fwd[k]);
+      g.up[k] = static_cast<float>(up[k]);
+    }
+    g.frustum_near = static_cast<float>(n);
+    g.frustum_far = static_cast<float>(f);
+    g.frustum_top = static_cast<float>(n * c.cy / c.fy);
+    g.frustum_bottom = static_cast<float>(-n * (c.height - c.cy) / c.fy);
+    g.frustum_center = static_cast<float>(n * (0.5 * c.width - c.cx) / c.fx);
+  }
+  const mjrRect viewport = {0, 0, c.width, c.height};
+  mjr_render(viewport, &s.scene, &s.context);
+
+  const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
+  s.rgb_up.resize(px * 3);
+  const bool depth = c.depth != DepthFormat::kNone;
+  s.raw_depth.resize(depth ? px : 0);
+  mjr_readPixels(s.rgb_up.data(), depth ? s.raw_depth.data() : nullptr, viewport, &s.context);
+  out.rgb.resize(px * 3);
+  const std::size_t row = static_cast<std::size_t>(c.width) * 3;
+  for (int y = 0; y < c.height; ++y)
+    std::memcpy(out.rgb.data() + static_cast<std::size_t>(y) * row,
+                s.rgb_up.data() + static_cast<std::size_t>(c.height - 1 - y) * row, row);
+  out.depth_m.resize(depth ? px : 0);
+  if (depth) {
+    // window depth z -> metres along the optical axis: n / (1 - z (1 - n / f))
+    for (int y = 0; y < c.height; ++y)
+      for (int xx = 0; xx < c.width; ++xx) {
+        const float z = s.raw_depth[static_cast<std::size_t>(c.height - 1 - y) * static_cast<std::size_t>(c.width) +
+                                    static_cast<std::size_t>(xx)];
+        out.depth_m[static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(xx)] =
+            z >= 1.0f ? std::numeric_limits<float>::infinity() : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
+      }
+  }
+  out.frame_id = ++s.frames;
+  out.sim_time_ns = t_ns;
+  out.camera = camera_index;
+  out.vehicle = static_cast<std::uint16_t>(vehicle);
+  out.vehicle_p_ned_m = x.p_ned_m;
+  out.vehicle_q_ned_body = x.q_ned_body;
+  out.camera_p_ned_m = cam_p;
+  out.camera_q_ned_cam = Quat(R);
+  out.width = c.width;
+  out.height = c.height;
+  out.fx = c.fx;
+  out.fy = c.fy;
+  out.cx = c.cx;
+  out.cy = c.cy;
+  out.render_ns = render_clock_ns() - t0;
+}
+
+}  // namespace hilsim::render

@@ -1,0 +1,60 @@
+#include "render/camera_model.h"
+
+#include <gtest/gtest.h>
+
+#include "math/rotation.h"
+
+namespace hilsim::render {
+namespace {
+
+TEST(CameraModel, ADownwardCameraProjectsTheGroundBelowToTheImageCentre) {
+  const CameraConfig c = with_fov(CameraConfig{}, 60.0);
+  EXPECT_NEAR(c.fy, 240.0 / std::tan(30.0 * kDegToRad), 1e-9);
+  const Quat level = Quat::Identity();
+  const Vec3 p(0, 0, -10);
+  const Mat3 R = camera_rotation_ned(c, level);
+  const Vec3 cam = camera_position_ned(c, p, level);
+  EXPECT_NEAR((cam - Vec3(0, 0, -9.9)).norm(), 0, 1e-12);
+  const auto centre = project(c, cam, R, Vec3(0, 0, 0));
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(centre->x(), 320, 1e-9);
+  EXPECT_NEAR(centre->y(), 240, 1e-9);
+  // looking down with the vehicle's nose north, north is up in the image and east to the right
+  const auto north = project(c, cam, R, Vec3(1, 0, 0));
+  const auto east = project(c, cam, R, Vec3(0, 1, 0));
+  EXPECT_LT(north->y(), 240);
+  EXPECT_NEAR(north->x(), 320, 1e-9);
+  EXPECT_GT(east->x(), 320);
+  EXPECT_NEAR((north->y() - 240) * -9.9, c.fy, 1e-6);
+  EXPECT_FALSE(project(c, cam, R, Vec3(0, 0, -20)).has_value()) << "above the camera is behind it";
+}
+
+TEST(CameraModel, AStabilizedGimbalIgnoresRollAndPitchButFollowsTheHeading) {
+  CameraConfig c = with_fov(CameraConfig{}, 60.0);
+  c.stabilized = true;
+  c.gimbal_rpy_deg = Vec3(0, -90, 0);
+  const Quat tilted = quat_from_euler({0.3, -0.2, 0.5});
+  const Mat3 R = camera_rotation_ned(c, tilted);
+  EXPECT_NEAR((R * Vec3::UnitX() - Vec3(0, 0, 1)).norm(), 0, 1e-9) << "still straight down";
+  // image "up" points along the heading (yaw 0.5 rad)
+  const Vec3 up = R * Vec3(0, 0, -1);
+  EXPECT_NEAR(std::atan2(up.y(), up.x()), 0.5, 1e-9);
+  c.stabilized = false;
+  EXPECT_GT((camera_rotation_ned(c, tilted) * Vec3::UnitX() - Vec3(0, 0, 1)).norm(), 0.1);
+}
+
+TEST(CameraModel, ConfigReadsIntrinsicsAndRejectsBadOnes) {
+  const CameraConfig c =
+      read_camera_config(ConfigNode::load_string(
+                             "{name: down, width: 320, height: 240, fx: 300, cx: 150, cy: 110, rate_hz: 25}", "c.yaml"),
+                         250);
+  EXPECT_EQ(c.width, 320);
+  EXPECT_EQ(c.fy, 300);
+  EXPECT_EQ(c.cx, 150);
+  EXPECT_THROW(read_camera_config(ConfigNode::load_string("{fx: 300, fy: 310}", "c.yaml"), 250), ConfigError);
+  EXPECT_THROW(read_camera_config(ConfigNode::load_string("{rate_hz: 7}", "c.yaml"), 250), ConfigError);
+  EXPECT_THROW(read_cameras(ConfigNode::load_string("[{name: a}, {name: a}]", "c.yaml"), 250), ConfigError);
+}
+
+}  // namespace
+}  // namespace hilsim::render

@@ -1,0 +1,127 @@
+// Rendering a known scene with Mesa on the CPU (no display, no GPU): pixels
+// where the camera model says, depth in metres, the same frame twice.
+#include "render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "math/rotation.h"
+
+namespace hilsim::render {
+namespace {
+
+world::VehicleEntry probe_at(const Vec3& p) {
+  world::VehicleEntry e;
+  e.name = "probe";
+  e.shape = sim::load_collision_shape("x500");
+  e.initial.p_ned_m = p;
+  return e;
+}
+
+struct Scene {
+  std::unique_ptr<world::World> world;
+  std::unique_ptr<GlContext> gl;
+  std::unique_ptr<SceneRenderer> renderer;
+  explicit Scene(world::WorldConfig c, const Vec3& vehicle_at = Vec3(0, 0, -5)) {
+    world = std::make_unique<world::World>(c, std::vector<world::VehicleEntry>{probe_at(vehicle_at)});
+    gl = std::make_unique<GlContext>();
+    renderer = std::make_unique<SceneRenderer>(*world, 640, 480);
+  }
+};
+
+world::WorldConfig flat_with_red_box() {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/flat.xml";
+  world::ObjectSpec box;
+  box.name = "red";
+  box.size_m = Vec3(0.4, 0.4, 0.4);
+  box.position_ned_m = Vec3(2.0, 1.5, -0.2);  // 2 m north, 1.5 m east of the vehicle's foot point
+  box.rgba = {1, 0, 0, 1};
+  c.objects.push_back(box);
+  return c;
+}
+
+TEST(Renderer, ARedBoxAppearsWhereTheCameraModelProjectsIt) {
+  Scene s(flat_with_red_box());
+  CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+  cam.position_frd_m = Vec3(0, 0, 0.3);  // below the vehicle's geoms
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(0, 0, -8);
+  Frame f;
+  s.renderer->render(cam, 0, 0, 0, x, f);
+  ASSERT_EQ(f.rgb.size(), 640u * 480u * 3u);
+  // the red pixels' bounding box against the box's 8 corners projected by the camera model
+  int umin = 9999, umax = -1, vmin = 9999, vmax = -1, n = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const std::uint8_t* p = &f.rgb[(static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)) * 3];
+      if (p[0] > 80 && p[0] > 2 * p[1] && p[0] > 2 * p[2]) {  // red, under any lighting
+        umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+        ++n;
+      }
+    }
+  ASSERT_GT(n, 50) << "no red box in the image";
+  double pu0 = 1e9, pu1 = -1e9, pv0 = 1e9, pv1 = -1e9;
+  for (double dn : {-0.2, 0.2})
+    for (double de : {-0.2, 0.2})
+      for (double d : {-0.4, 0.0}) {
+        const auto q =
+            project(cam, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(2.0 + dn, 1.5 + de, d));
+        ASSERT_TRUE(q);
+        pu0 = std::min(pu0, q->x()), pu1 = std::max(pu1, q->x()), pv0 = std::min(pv0, q->y()),
+        pv1 = std::max(pv1, q->y());
+      }
+  // pixel u covers [u, u + 1)
+  EXPECT_NEAR(umin, pu0, 2.0);
+  EXPECT_NEAR(umax + 1, pu1, 2.0);
+  EXPECT_NEAR(vmin, pv0, 2.0);
+  EXPECT_NEAR(vmax + 1, pv1, 2.0);
+  EXPECT_EQ(f.sim_time_ns, 0);
+  EXPECT_EQ(f.frame_id, 1u);
+}
+
+TEST(Renderer, DepthOfThePlaneBelowReadsItsDistance) {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/flat.xml";
+  Scene s(c);
+  CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+  cam.position_frd_m = Vec3(0, 0, 0.3);
+  cam.depth = DepthFormat::kFloat32;
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(0, 0, -5.3);  // camera 5 m above the floor
+  Frame f;
+  s.renderer->render(cam, 0, 0, 0, x, f);
+  ASSERT_EQ(f.depth_m.size(), 640u * 480u);
+  const float centre = f.depth_m[240 * 640 + 320];
+  EXPECT_NEAR(centre, 5.0, 0.05) << "within 1 %";
+  // along the optical axis, a level plane is at the same depth everywhere
+  EXPECT_NEAR(f.depth_m[10 * 640 + 10], 5.0, 0.05);
+}
+
+TEST(Renderer, TheSameStateGivesTheSameFrameBitForBit) {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
+  Scene s(c, Vec3(-2, -6, -12));
+  CameraConfig cam = with_fov(CameraConfig{}, 70.0);
+  cam.stabilized = true;
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(-2, -6, -12);
+  x.q_ned_body = quat_from_euler({0.05, -0.1, 0.3});
+  Frame a, b;
+  s.renderer->render(cam, 0, 0, s_to_ns(3.0), x, a);
+  s.renderer->render(cam, 0, 0, s_to_ns(3.0), x, b);
+  EXPECT_EQ(a.rgb, b.rgb);
+  // and the pad (black and white) is in view
+  int dark = 0, bright = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
+    dark += a.rgb[i] < 40 && a.rgb[i + 1] < 40 ? 1 : 0;
+    bright += a.rgb[i] > 200 && a.rgb[i + 1] > 200 && a.rgb[i + 2] > 200 ? 1 : 0;
+  }
+  EXPECT_GT(dark, 100);
+  EXPECT_GT(bright, 100);
+}
+
+}  // namespace
+}  // namespace hilsim::render
