@@ -1,0 +1,73 @@
+#pragma once
+// Camera frames over UDP to another machine: each frame (header + pixels,
+// frame_format.h) is cut into chunks of at most 1400 bytes, each datagram
+// a 24-byte chunk header — magic 0x4B435348 ("HSCK"), version u16 (1),
+// camera u16, frame id u64, chunk u16, chunks u16, frame bytes u32 — and
+// its bytes. The receiver reassembles one frame per camera; a newer frame
+// id abandons an incomplete older one (counted as lost), so a lost chunk
+// drops only its frame. Nothing is retransmitted.
+//
+// Thread safety: none; one thread per sender or receiver.
+
+#include <netinet/in.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "camera_client/frame_format.h"
+
+namespace hilsim::camera {
+
+inline constexpr std::size_t kChunkHeaderSize = 24;
+inline constexpr std::size_t kChunkPayload = 1400 - kChunkHeaderSize;
+
+class UdpFrameSender {
+ public:
+  // to HOST:PORT; throws std::runtime_error naming the address
+  UdpFrameSender(const std::string& host, std::uint16_t port);
+  ~UdpFrameSender();
+  UdpFrameSender(const UdpFrameSender&) = delete;
+  UdpFrameSender& operator=(const UdpFrameSender&) = delete;
+  // all chunks, batched (sendmmsg); false when any could not be sent
+  bool send(const FrameHeader& header, const std::uint8_t* payload);
+  std::uint64_t datagrams() const { return datagrams_; }
+  std::uint64_t failures() const { return failures_; }
+
+ private:
+  int fd_ = -1;
+  std::vector<std::uint8_t> buf_;
+  std::uint64_t datagrams_ = 0, failures_ = 0;
+};
+
+class UdpFrameReceiver {
+ public:
+  // binds HOST:PORT (port 0: the OS picks, see port())
+  UdpFrameReceiver(const std::string& host, std::uint16_t port);
+  ~UdpFrameReceiver();
+  UdpFrameReceiver(const UdpFrameReceiver&) = delete;
+  UdpFrameReceiver& operator=(const UdpFrameReceiver&) = delete;
+  std::uint16_t port() const { return port_; }
+  // waits up to timeout_ms for datagrams; true when a whole frame is ready in header/payload
+  bool receive(FrameHeader& header, std::vector<std::uint8_t>& payload, int timeout_ms);
+  std::uint64_t frames() const { return frames_; }
+  std::uint64_t lost_frames() const { return lost_; }
+  std::uint64_t bad_datagrams() const { return bad_; }
+
+ private:
+  struct Partial {
+    std::uint64_t frame_id = 0;
+    std::uint32_t bytes = 0;
+    std::uint16_t chunks = 0, received = 0;
+    std::vector<std::uint8_t> data;
+    std::vector<bool> have;
+  };
+  bool on_datagram(const std::uint8_t* d, std::size_t n, FrameHeader& header, std::vector<std::uint8_t>& payload);
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+  std::map<std::uint16_t, Partial> partial_;  // per camera
+  std::uint64_t frames_ = 0, lost_ = 0, bad_ = 0;
+};
+
+}  // namespace hilsim::camera
