@@ -80,7 +80,7 @@ endforeach()
 # shipped data in share/hilsim/ (found at run time relative to bin/, see
 # src/common/data_dirs.h), docs in share/doc/hilsim/
 include(GNUInstallDirs)
-install(TARGETS hilsim hilsim-world hilsim-model hilsim-autopilot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hilsim hilsim-world hilsim-camera hilsim-model hilsim-autopilot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES src/sim/model_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hilsim/sim)
 install(TARGETS hilsim_c_quadrotor LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hilsim)
 install(DIRECTORY models/presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/presets FILES_MATCHING PATTERN "*.yaml")

@@ -4,5 +4,7 @@ target_link_libraries(hilsim PRIVATE hilsim::runtime hilsim::router hilsim_warni
 target_compile_definitions(hilsim PRIVATE HILSIM_PYTHON="${HILSIM_PYTHON}")
 add_executable(hilsim-world hilsim_world.cpp)
 target_link_libraries(hilsim-world PRIVATE hilsim::runtime hilsim_warnings)
+add_executable(hilsim-camera hilsim_camera.cpp)
+target_link_libraries(hilsim-camera PRIVATE hilsim::camera_client hilsim_warnings)
 include(model.cmake)
 include(autopilot.cmake)

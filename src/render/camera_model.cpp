@@ -20,6 +20,14 @@ Mat3 rot(const Vec3& rpy_deg) {
 
 }  // namespace
 
+bool camera_due(double rate_hz, double sim_rate_hz, std::uint64_t step) {
+  if (step == 0) return false;
+  const auto n = [&](std::uint64_t k) {
+    return static_cast<std::uint64_t>(std::floor(static_cast<double>(k) * rate_hz / sim_rate_hz + 1e-9));
+  };
+  return n(step) > n(step - 1);
+}
+
 CameraConfig with_fov(CameraConfig c, double vertical_fov_deg) {
   c.fy = 0.5 * c.height / std::tan(0.5 * vertical_fov_deg * kDegToRad);
   c.fx = c.fy;
@@ -30,7 +38,7 @@ CameraConfig with_fov(CameraConfig c, double vertical_fov_deg) {
 
 CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   n.expect_keys({"name", "width", "height", "fov_deg", "fx", "fy", "cx", "cy", "rate_hz", "position_frd_m", "rpy_deg",
-                 "gimbal", "depth", "near_m", "far_m"});
+                 "gimbal", "depth", "near_m", "far_m", "shm", "udp"});
   CameraConfig c;
   c.name = n.get_string("name", c.name);
   c.width = static_cast<int>(n.get_int("width", c.width, 16, 4096));
@@ -45,10 +53,8 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   } else {
     c = with_fov(c, n.get_double("fov_deg", 60.0, 1.0, 170.0));
   }
+  // any rate up to the sim rate: a frame is taken at the first step at or after each 1/rate
   c.rate_hz = n.get_double("rate_hz", c.rate_hz, 0.1, sim_rate_hz);
-  const double ratio = sim_rate_hz / c.rate_hz;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9)
-    n["rate_hz"].fail("the sim rate (" + std::to_string(sim_rate_hz) + " Hz) must be a whole multiple of it");
   c.position_frd_m = vec3(n, "position_frd_m", c.position_frd_m);
   c.rpy_deg = vec3(n, "rpy_deg", c.rpy_deg);
   const ConfigNode g = n["gimbal"];
@@ -62,6 +68,10 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   c.depth = depth == "none" ? DepthFormat::kNone : depth == "float32" ? DepthFormat::kFloat32 : DepthFormat::kUint16Mm;
   c.near_m = n.get_double("near_m", c.near_m, 1e-4, 100.0);
   c.far_m = n.get_double("far_m", c.far_m, c.near_m * 2, 1e6);
+  c.shm = n.get_bool("shm", true);
+  c.udp = n.get_string("udp", "");
+  if (!c.udp.empty() && c.udp.rfind(':') == std::string::npos) n["udp"].fail("expected host:port");
+  if (c.name.find_first_of("/ \t") != std::string::npos) n["name"].fail("a camera name has no '/' or spaces");
   return c;
 }
 

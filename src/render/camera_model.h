@@ -12,9 +12,10 @@
 //
 // Scenario keys, per vehicle (`cameras:`):
 //   - {name: down, width: 640, height: 480, fov_deg: 60 (vertical) | fx/fy/cx/cy,
-//      rate_hz: 15, position_frd_m: [0, 0, 0.1], rpy_deg: [0, -90, 0],
+//      rate_hz: 15 (any, up to the sim rate), position_frd_m: [0, 0, 0.1], rpy_deg: [0, -90, 0],
 //      gimbal: {mode: fixed | stabilized, pitch_deg: -90, roll_deg: 0, yaw_deg: 0 (relative to the heading)},
-//      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300}
+//      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300,
+//      shm: true, udp: 127.0.0.1:5700}
 //
 // Thread safety: plain values and pure functions.
 
@@ -41,11 +42,20 @@ struct CameraConfig {
   Vec3 gimbal_rpy_deg = Vec3(0, -90, 0);
   DepthFormat depth = DepthFormat::kNone;
   double near_m = 0.05, far_m = 300.0;
+  // delivery (runtime/camera_service.h): the shared-memory ring
+  // /hilsim-VEHICLE-NAME (and -depth), and/or chunked UDP frames to host:port
+  bool shm = true;
+  std::string udp;
 };
 
 // vertical field of view -> focal length in pixels (square pixels, centred)
 CameraConfig with_fov(CameraConfig c, double vertical_fov_deg);
-// throws ConfigError naming file, line and key; rate must divide sim_rate_hz
+// whether a camera at rate_hz takes a frame after sim step `step` (>= 1):
+// at the first step at or after each multiple of 1 / rate_hz, so a rate that
+// does not divide the sim rate (15 Hz at 250 Hz) has frames up to one sim
+// period late, each stamped with its exact sim time
+bool camera_due(double rate_hz, double sim_rate_hz, std::uint64_t step);
+// throws ConfigError naming file, line and key
 CameraConfig read_camera_config(const ConfigNode& node, double sim_rate_hz);
 std::vector<CameraConfig> read_cameras(const ConfigNode& list, double sim_rate_hz);
 

@@ -1,7 +1,7 @@
 hilsim_library(runtime
   SOURCES scenario.cpp ardupilot_json.cpp hil_messages.cpp timing_log.cpp realtime.cpp vehicle_session.cpp
-          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp
-  DEPS hilsim::sim hilsim::world hilsim::router hilsim::common Threads::Threads)
+          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp camera_service.cpp
+  DEPS hilsim::sim hilsim::world hilsim::render hilsim::camera_client hilsim::router hilsim::common Threads::Threads)
 hilsim_tests(runtime
   SOURCES test/scenario_test.cpp test/ardupilot_json_test.cpp test/hil_messages_test.cpp test/timing_log_test.cpp
           test/core_test.cpp test/px4_double.cpp test/hitl_test.cpp test/ardupilot_test.cpp test/gcs_test.cpp

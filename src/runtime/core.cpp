@@ -125,6 +125,25 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     }
   }
 
+  // cameras: one render thread for them all (in-process world only)
+  bool any_camera = false;
+  for (const VehicleConfig& vc : scenario_.vehicles) any_camera = any_camera || !vc.cameras.empty();
+  if (any_camera) {
+    if (!world_) throw ConfigError(scenario_.file + ": cameras need the world in-process (world: {file: ...})");
+    std::vector<std::vector<render::CameraConfig>> cams;
+    std::vector<std::string> names;
+    for (const VehicleConfig& vc : scenario_.vehicles) {
+      cams.push_back(vc.cameras);
+      names.push_back(vc.name);
+    }
+    try {
+      cameras_ = std::make_unique<CameraService>(*world_, cams, names, scenario_.sim_rate_hz);
+    } catch (const std::exception& e) {
+      throw ConfigError(scenario_.file + ": " + e.what());
+    }
+    for (std::size_t i = 0; i < sessions_.size(); ++i) sessions_[i]->attach_cameras(cameras_.get(), i);
+  }
+
   // shards: one per vehicle (threads) or a few each owning many (sharded);
   // simulator-driven and event-driven vehicles never share a shard
   std::vector<std::vector<VehicleSession*>> groups;
@@ -293,6 +312,24 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                  wall_s_ > 0 ? sim_s / wall_s_ : 0.0, static_cast<unsigned long long>(st.stalls),
                  static_cast<unsigned long long>(st.stale_actuators), static_cast<unsigned long long>(st.to_router),
                  static_cast<unsigned long long>(st.from_router));
+  }
+  if (cameras_) {
+    std::fprintf(out, "  cameras (rendered by %s):\n", cameras_->gl_renderer().c_str());
+    for (std::size_t v = 0; v < sessions_.size(); ++v)
+      for (std::size_t c = 0; c < cameras_->cameras(v).size(); ++c) {
+        const render::CameraConfig& cc = cameras_->cameras(v)[c];
+        const CameraStats& cs = cameras_->stats(v, c);
+        const double n = static_cast<double>(cs.frames);
+        std::fprintf(out,
+                     "  %-12s %-8s %dx%d %.0f Hz: %llu frames (%.1f/s wall), %llu dropped, render %.1f ms mean, "
+                     "latency %.1f ms mean %.1f max\n",
+                     sessions_[v]->name().c_str(), cc.name.c_str(), cc.width, cc.height, cc.rate_hz,
+                     static_cast<unsigned long long>(cs.frames), wall_s_ > 0 ? n / wall_s_ : 0.0,
+                     static_cast<unsigned long long>(cs.dropped),
+                     n > 0 ? static_cast<double>(cs.render_ns_total) / n / 1e6 : 0.0,
+                     n > 0 ? static_cast<double>(cs.latency_ns_total) / n / 1e6 : 0.0,
+                     static_cast<double>(cs.latency_ns_max) / 1e6);
+      }
   }
   if (scenario_.has_world) {
     if (world_)

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/camera_service.h"
 #include "runtime/ground_station.h"
 #include "runtime/scenario.h"
 #include "runtime/shard.h"
@@ -59,6 +60,7 @@ class FrameworkCore {
   double wall_seconds() const { return wall_s_; }
   // the in-process world (null without a `world:` section)
   const world::World* world() const { return world_.get(); }
+  const CameraService* cameras() const { return cameras_.get(); }
   // log the vehicles' collision events (wait() does this every 5 ms)
   void drain_collision_events();
   // SE-thread cycles so far (0 without a world)
@@ -68,6 +70,7 @@ class FrameworkCore {
   Scenario scenario_;
   RunOptions options_;
   std::shared_ptr<world::World> world_;  // outlives the sessions' views
+  std::unique_ptr<CameraService> cameras_;  // outlives the sessions (a lockstep step may wait on it)
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
   std::unique_ptr<GroundStation> gs_;

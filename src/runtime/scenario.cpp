@@ -1,5 +1,7 @@
 #include "runtime/scenario.h"
 
+#include "render/camera_model.h"
+
 #include <filesystem>
 
 #include <cmath>
@@ -196,7 +198,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   std::set<int> sysids, ports;
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const ConfigNode v = vehicles[i];
-    v.expect_keys({"name", "model", "pose", "sync", "link", "sensors", "world_sensors", "count", "formation",
+    v.expect_keys({"name", "model", "pose", "sync", "link", "sensors", "world_sensors", "cameras", "count", "formation",
                    "instance", "sysid", "companion"});
     const int count = static_cast<int>(v.get_int("count", 1, 1, 1000));
     const std::string base_name = v.get_string("name", "vehicle" + std::to_string(next_instance));
@@ -217,6 +219,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         vc.link.port += k;  // explicit base port: one per member
       vc.sensors = v["sensors"];
       vc.world_sensors = v["world_sensors"];
+      vc.cameras = render::read_cameras(v["cameras"], sc.sim_rate_hz);
+      if (!vc.cameras.empty() && !root.has("world")) v["cameras"].fail("cameras need a world: add a 'world:' section");
       if (vc.world_sensors.defined() && !root.has("world"))
         v["world_sensors"].fail("world sensors need a world: add a 'world:' section");
       vc.companion = v.get_string("companion", "udp:127.0.0.1:" + std::to_string(14540 + vc.instance));

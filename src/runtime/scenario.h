@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "render/camera_model.h"
 #include "world/world_config.h"
 
 namespace hilsim::runtime {
@@ -68,6 +69,7 @@ struct VehicleConfig {
   AutopilotLink link;
   ConfigNode sensors;  // overrides, read by the sensor config loader
   ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
+  std::vector<render::CameraConfig> cameras;  // render/camera_model.h (needs a world)
   std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
 };
 

@@ -508,6 +508,9 @@ void VehicleSession::step_vehicle() {
     const TimeNs dt_world = io::monotonic_now_ns() - t0;
     stats_.world_ns += static_cast<std::uint64_t>(dt_world);
     exchange_world_ns_ += dt_world;
+    if (cameras_ && cameras_->any(camera_index_))
+      cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,
+                        options_.sync == SyncMode::kLockstep);
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
     return;

@@ -45,6 +45,7 @@
 #include "mavlink/parser.h"
 #include "router/queue_link.h"
 #include "runtime/ardupilot_json.h"
+#include "runtime/camera_service.h"
 #include "runtime/hil_messages.h"
 #include "runtime/remote_world.h"
 #include "runtime/scenario.h"
@@ -133,6 +134,11 @@ class VehicleSession {
   // WorldQuery; poses go out after every step, in lockstep waiting for the answer
   void attach_remote_world(std::unique_ptr<RemoteWorldLink> link, const world::WorldSensorsConfig& sensors = {});
   const RemoteWorldLink* remote_world() const { return remote_.get(); }
+  // cameras: after each step, due cameras get this step's state (lockstep waits for the frames)
+  void attach_cameras(CameraService* service, std::size_t index) {
+    cameras_ = service;
+    camera_index_ = index;
+  }
   const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
   // collision events for the log (read by the controlling thread)
   bool pop_collision_event(world::CollisionEvent& out) { return collision_events_.try_pop(out); }
@@ -205,6 +211,8 @@ class VehicleSession {
   void emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o);
   void note_collision(const world::CollisionEvent& ev);
   std::unique_ptr<RemoteWorldLink> remote_;
+  CameraService* cameras_ = nullptr;
+  std::size_t camera_index_ = 0;
   std::vector<int> rotor_of_geom_;  // the collision shape's rotor discs, when strikes break rotors
   TimeNs exchange_world_ns_ = 0;  // world time in the exchange being built
   std::vector<ImpactRecord> impacts_;  // reserved when timing is on

@@ -52,8 +52,21 @@ TEST(CameraModel, ConfigReadsIntrinsicsAndRejectsBadOnes) {
   EXPECT_EQ(c.fy, 300);
   EXPECT_EQ(c.cx, 150);
   EXPECT_THROW(read_camera_config(ConfigNode::load_string("{fx: 300, fy: 310}", "c.yaml"), 250), ConfigError);
-  EXPECT_THROW(read_camera_config(ConfigNode::load_string("{rate_hz: 7}", "c.yaml"), 250), ConfigError);
+  EXPECT_THROW(read_camera_config(ConfigNode::load_string("{rate_hz: 700}", "c.yaml"), 250), ConfigError);
   EXPECT_THROW(read_cameras(ConfigNode::load_string("[{name: a}, {name: a}]", "c.yaml"), 250), ConfigError);
+}
+
+TEST(CameraModel, FifteenHertzAtTwoHundredFiftyTakesFifteenFramesASecondAtTheStepsAfterEachTick) {
+  int frames = 0;
+  std::uint64_t first = 0;
+  for (std::uint64_t k = 1; k <= 250; ++k)
+    if (camera_due(15, 250, k)) {
+      if (!first) first = k;
+      ++frames;
+    }
+  EXPECT_EQ(frames, 15);
+  EXPECT_EQ(first, 17u) << "1/15 s = 16.67 steps: the first frame after step 17 (68 ms)";
+  for (std::uint64_t k = 1; k <= 250; ++k) EXPECT_EQ(camera_due(25, 250, k), k % 10 == 0);
 }
 
 }  // namespace

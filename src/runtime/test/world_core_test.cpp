@@ -333,3 +333,85 @@ TEST(RemoteWorld, TheControlPortCreatesDrivesAndDeletesObjectsLoadsWorldsAndSets
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+#include <cstring>
+
+#include "camera_client/shm_ring.h"
+#include "camera_client/udp_frames.h"
+
+namespace hilsim::runtime {
+namespace {
+
+std::uint64_t fnv1a(const std::vector<std::uint8_t>& b) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::uint8_t c : b) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// one run of a camera over a moving box; the frames' hashes by frame id
+std::map<std::uint64_t, std::uint64_t> camera_run(int udp_port, std::uint64_t* udp_frames) {
+  const std::string yaml =
+      "scenario: {name: cam, duration_s: 1.0, realtime: false}\n"
+      "ground_stations: []\n"
+      "vehicles:\n"
+      "  - name: camv\n"
+      "    model: x500\n"
+      "    companion: none\n"
+      "    link: {kind: none}\n"
+      "    cameras:\n"
+      "      - {name: down, width: 160, height: 120, fov_deg: 90, rate_hz: 25, position_frd_m: [0, 0, 0.25],\n"
+      "         udp: 127.0.0.1:" +
+      std::to_string(udp_port) +
+      "}\n"
+      "world:\n"
+      "  file: landing.xml\n"
+      "  objects:\n"
+      "    - {name: bob, shape: box, size_m: [0.1, 0.1, 0.05], position_ned_m: [0.2, 0, -0.03], rgba: [1, 0, 0, 1],\n"
+      "       collide: false, motion: {type: oscillate, axis_ned: [0, 1, 0], amplitude_m: 0.15, period_s: 0.8}}\n";
+  camera::UdpFrameReceiver rx("127.0.0.1", static_cast<std::uint16_t>(udp_port));
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "cam.yaml"), opts);
+  camera::ShmFrameReader shm(CameraService::shm_name("camv", "down"));
+  core.start();
+  std::map<std::uint64_t, std::uint64_t> hashes;
+  camera::FrameHeader h;
+  std::vector<std::uint8_t> px;
+  auto poll = [&] {
+    while (shm.read_newest(h, px)) hashes[h.frame_id] = fnv1a(px) ^ static_cast<std::uint64_t>(h.sim_time_ns);
+    while (rx.receive(h, px, 0)) {}
+  };
+  testing::wait_for(
+      [&] {
+        poll();
+        return core.sessions()[0]->finished();
+      },
+      60);
+  core.stop();
+  poll();
+  *udp_frames = rx.frames();
+  EXPECT_EQ(core.cameras()->stats(0, 0).frames, 25u) << "after the steps at t = 0.04, 0.08, ..., 1.0 s (25 Hz)";
+  EXPECT_EQ(core.cameras()->stats(0, 0).dropped, 0u);
+  return hashes;
+}
+
+TEST(Cameras, LockstepFramesAreAFunctionOfSimTimeAndReachShmAndUdpReaders) {
+  const int port = testing::port_base() + 10;
+  std::uint64_t udp1 = 0, udp2 = 0;
+  const auto a = camera_run(port, &udp1);
+  const auto b = camera_run(port + 1, &udp2);
+  ASSERT_GE(a.size(), 10u) << "the shm reader saw too few frames";
+  int compared = 0;
+  for (const auto& [id, hash] : a) {
+    const auto it = b.find(id);
+    if (it == b.end()) continue;
+    EXPECT_EQ(hash, it->second) << "frame " << id << " differs between two runs";
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+  EXPECT_GE(udp1, 23u) << "loopback UDP frames (25 sent)";
+  EXPECT_GE(udp2, 23u);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
