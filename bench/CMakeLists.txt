@@ -17,3 +17,8 @@ if(TARGET hilsim_runtime AND TARGET hilsim_world AND TARGET benchmark::benchmark
   add_executable(hilsim-bench-world world_bench.cpp)
   target_link_libraries(hilsim-bench-world PRIVATE hilsim::runtime hilsim::world benchmark::benchmark hilsim_warnings)
 endif()
+# cameras: frames/s per resolution, offscreen EGL rendering of worlds/landing.xml
+if(TARGET hilsim_render)
+  add_executable(hilsim-bench-camera camera_bench.cpp)
+  target_link_libraries(hilsim-bench-camera PRIVATE hilsim::render hilsim_warnings)
+endif()
