@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libgeographiclib-dev libyaml-cpp-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   libmujoco-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good
+  gstreamer1.0-plugins-ugly gstreamer1.0-libav
   python3 python3-matplotlib python3-numpy
   socat
 )

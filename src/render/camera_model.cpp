@@ -38,7 +38,7 @@ CameraConfig with_fov(CameraConfig c, double vertical_fov_deg) {
 
 CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   n.expect_keys({"name", "width", "height", "fov_deg", "fx", "fy", "cx", "cy", "rate_hz", "position_frd_m", "rpy_deg",
-                 "gimbal", "depth", "near_m", "far_m", "shm", "udp"});
+                 "gimbal", "depth", "near_m", "far_m", "shm", "udp", "video", "video_bitrate_kbps"});
   CameraConfig c;
   c.name = n.get_string("name", c.name);
   c.width = static_cast<int>(n.get_int("width", c.width, 16, 4096));
@@ -71,6 +71,10 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   c.shm = n.get_bool("shm", true);
   c.udp = n.get_string("udp", "");
   if (!c.udp.empty() && c.udp.rfind(':') == std::string::npos) n["udp"].fail("expected host:port");
+  c.video = n.get_string("video", "");
+  if (!c.video.empty() && c.video.rfind(':') == std::string::npos)
+    n["video"].fail("expected host:port (QGroundControl: 5600)");
+  c.video_bitrate_kbps = static_cast<int>(n.get_int("video_bitrate_kbps", c.video_bitrate_kbps, 100, 100000));
   if (c.name.find_first_of("/ \t") != std::string::npos) n["name"].fail("a camera name has no '/' or spaces");
   return c;
 }

@@ -15,7 +15,7 @@
 //      rate_hz: 15 (any, up to the sim rate), position_frd_m: [0, 0, 0.1], rpy_deg: [0, -90, 0],
 //      gimbal: {mode: fixed | stabilized, pitch_deg: -90, roll_deg: 0, yaw_deg: 0 (relative to the heading)},
 //      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300,
-//      shm: true, udp: 127.0.0.1:5700}
+//      shm: true, udp: 127.0.0.1:5700, video: 127.0.0.1:5600, video_bitrate_kbps: 2000}
 //
 // Thread safety: plain values and pure functions.
 
@@ -46,6 +46,9 @@ struct CameraConfig {
   // /hilsim-VEHICLE-NAME (and -depth), and/or chunked UDP frames to host:port
   bool shm = true;
   std::string udp;
+  // RTP/H.264 video for ground stations (runtime/video_stream.h): host:port, empty = none
+  std::string video;
+  int video_bitrate_kbps = 2000;
 };
 
 // vertical field of view -> focal length in pixels (square pixels, centred)

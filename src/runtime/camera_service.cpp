@@ -11,12 +11,14 @@
 #include "io/clock.h"
 #include "render/renderer.h"
 #include "runtime/realtime.h"
+#include "runtime/video_stream.h"
 
 namespace hilsim::runtime {
 
 struct CameraService::Sink {
   std::unique_ptr<camera::ShmFrameWriter> shm, shm_depth;
   std::unique_ptr<camera::UdpFrameSender> udp;
+  std::unique_ptr<VideoStream> video;
   render::Frame frame;
   std::vector<std::uint8_t> depth_bytes;
 };
@@ -47,6 +49,12 @@ CameraService::CameraService(const world::World& world, std::vector<std::vector<
         const auto colon = c.udp.rfind(':');
         s->udp = std::make_unique<camera::UdpFrameSender>(
             c.udp.substr(0, colon), static_cast<std::uint16_t>(std::stoi(c.udp.substr(colon + 1))));
+      }
+      if (!c.video.empty()) {
+        const auto colon = c.video.rfind(':');
+        s->video = std::make_unique<VideoStream>(c.video.substr(0, colon),
+                                                 static_cast<std::uint16_t>(std::stoi(c.video.substr(colon + 1))),
+                                                 c.width, c.height, c.rate_hz, c.video_bitrate_kbps);
       }
       sinks_[v].push_back(std::move(s));
       stats_[v].push_back(std::make_unique<CameraStats>());
@@ -147,6 +155,7 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
         h.name = c.name;
         if (s.shm) s.shm->write(h, f.rgb.data());
         if (s.udp) s.udp->send(h, f.rgb.data());
+        if (s.video) s.video->push(f.rgb.data(), f.sim_time_ns);
         if (s.shm_depth && !f.depth_m.empty()) {
           camera::FrameHeader d = h;
           if (c.depth == render::DepthFormat::kFloat32) {

@@ -415,3 +415,68 @@ TEST(Cameras, LockstepFramesAreAFunctionOfSimTimeAndReachShmAndUdpReaders) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+#include <gst/app/gstappsink.h>
+#include <gst/gst.h>
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Cameras, AGroundStationDecodesTheRtpH264Video) {
+  gst_init(nullptr, nullptr);
+  const int port = testing::port_base() + 20;
+  const std::string rx_text = "udpsrc port=" + std::to_string(port) +
+                              " caps=\"application/x-rtp,media=video,encoding-name=H264,payload=96,clock-rate=90000\""
+                              " ! rtph264depay ! avdec_h264 ! appsink name=sink sync=false max-buffers=100";
+  GError* err = nullptr;
+  GstElement* rx = gst_parse_launch(rx_text.c_str(), &err);
+  ASSERT_TRUE(rx && !err) << (err ? err->message : "");
+  GstElement* sink = gst_bin_get_by_name(GST_BIN(rx), "sink");
+  ASSERT_NE(gst_element_set_state(rx, GST_STATE_PLAYING), GST_STATE_CHANGE_FAILURE);
+
+  const std::string yaml =
+      "scenario: {name: video, duration_s: 2.0, realtime: false}\n"
+      "ground_stations: []\n"
+      "vehicles:\n"
+      "  - name: vid\n"
+      "    model: x500\n"
+      "    companion: none\n"
+      "    link: {kind: none}\n"
+      "    cameras:\n"
+      "      - {name: down, width: 320, height: 240, fov_deg: 80, rate_hz: 25, shm: false, video: 127.0.0.1:" +
+      std::to_string(port) + "}\nworld: {file: landing.xml}\n";
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "video.yaml"), opts);
+  core.start();
+  int decoded = 0, width = 0, height = 0;
+  auto pull = [&](GstClockTime timeout) {
+    while (GstSample* s = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), timeout)) {
+      ++decoded;
+      GstStructure* st = gst_caps_get_structure(gst_sample_get_caps(s), 0);
+      gst_structure_get_int(st, "width", &width);
+      gst_structure_get_int(st, "height", &height);
+      gst_sample_unref(s);
+      timeout = 0;
+    }
+  };
+  testing::wait_for(
+      [&] {
+        pull(10 * GST_MSECOND);
+        return core.sessions()[0]->finished();
+      },
+      60);
+  core.stop();
+  pull(500 * GST_MSECOND);
+  gst_element_set_state(rx, GST_STATE_NULL);
+  gst_object_unref(sink);
+  gst_object_unref(rx);
+  const std::uint64_t sent = core.cameras()->stats(0, 0).frames;
+  EXPECT_EQ(sent, 50u);
+  EXPECT_GE(decoded, static_cast<int>(0.9 * static_cast<double>(sent))) << "decoded " << decoded << " of " << sent;
+  EXPECT_EQ(width, 320);
+  EXPECT_EQ(height, 240);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
