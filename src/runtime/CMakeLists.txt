@@ -2,7 +2,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HILSIM_GST REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0)
 hilsim_library(runtime
   SOURCES scenario.cpp ardupilot_json.cpp hil_messages.cpp timing_log.cpp realtime.cpp vehicle_session.cpp
-          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp camera_service.cpp video_stream.cpp
+          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp camera_service.cpp video_stream.cpp camera_mavlink.cpp
   DEPS hilsim::sim hilsim::world hilsim::render hilsim::camera_client hilsim::router hilsim::common Threads::Threads
   PRIVATE_DEPS PkgConfig::HILSIM_GST)
 hilsim_tests(runtime

@@ -508,6 +508,8 @@ void VehicleSession::step_vehicle() {
     const TimeNs dt_world = io::monotonic_now_ns() - t0;
     stats_.world_ns += static_cast<std::uint64_t>(dt_world);
     exchange_world_ns_ += dt_world;
+    if (camera_mavlink_ && config_.link.route_mavlink)
+      camera_mavlink_->tick(vehicle_->time_ns(), [&](const mavlink::Frame& hb) { post_to_router(hb); });
     if (cameras_ && cameras_->any(camera_index_))
       cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,
                         options_.sync == SyncMode::kLockstep);
@@ -535,6 +537,13 @@ void VehicleSession::drain_from_router() {
   // HIL frames (sensors) always find room; the rest waits in the QueueLink
   constexpr std::size_t kRouterBacklogFrames = 32;
   while (const mavlink::Frame* f = router_link_.peek_outgoing()) {
+    // commands to the vehicle's cameras are answered here, not passed to the autopilot
+    if (camera_mavlink_ &&
+        camera_mavlink_->handle(*f, vehicle_->time_ns(), [&](const mavlink::Frame& r) { post_to_router(r); })) {
+      router_link_.pop_outgoing();
+      ++stats_.from_router;
+      continue;
+    }
     if (link_ && link_->tx_queue_depth() >= kRouterBacklogFrames) break;
     if (link_ && config_.link.kind != LinkKind::kArduPilotJson) link_->send(f->data(), f->size());
     router_link_.pop_outgoing();

@@ -45,6 +45,7 @@
 #include "mavlink/parser.h"
 #include "router/queue_link.h"
 #include "runtime/ardupilot_json.h"
+#include "runtime/camera_mavlink.h"
 #include "runtime/camera_service.h"
 #include "runtime/hil_messages.h"
 #include "runtime/remote_world.h"
@@ -138,6 +139,8 @@ class VehicleSession {
   void attach_cameras(CameraService* service, std::size_t index) {
     cameras_ = service;
     camera_index_ = index;
+    camera_mavlink_ =
+        std::make_unique<CameraMavlink>(static_cast<std::uint8_t>(config_.sysid), service->cameras(index));
   }
   const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
   // collision events for the log (read by the controlling thread)
@@ -212,6 +215,7 @@ class VehicleSession {
   void note_collision(const world::CollisionEvent& ev);
   std::unique_ptr<RemoteWorldLink> remote_;
   CameraService* cameras_ = nullptr;
+  std::unique_ptr<CameraMavlink> camera_mavlink_;
   std::size_t camera_index_ = 0;
   std::vector<int> rotor_of_geom_;  // the collision shape's rotor discs, when strikes break rotors
   TimeNs exchange_world_ns_ = 0;  // world time in the exchange being built

@@ -480,3 +480,86 @@ TEST(Cameras, AGroundStationDecodesTheRtpH264Video) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Cameras, AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter) {
+  const int gcs_port = testing::port_base() + 25;
+  const int video_port = testing::port_base() + 26;
+  const std::string yaml =
+      "scenario: {name: discover, duration_s: 3.0, realtime: false}\n"
+      "ground_stations: [udp:127.0.0.1:" +
+      std::to_string(gcs_port) +
+      "]\n"
+      "vehicles:\n"
+      "  - name: disc\n"
+      "    model: x500\n"
+      "    companion: none\n"
+      "    link: {kind: none, route_mavlink: true}\n"
+      "    cameras:\n"
+      "      - {name: down, width: 160, height: 120, fov_deg: 60, rate_hz: 5, shm: false, video: 127.0.0.1:" +
+      std::to_string(video_port) + "}\nworld: {file: flat.xml}\n";
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  sockaddr_in me{};
+  me.sin_family = AF_INET;
+  me.sin_port = htons(static_cast<std::uint16_t>(gcs_port));
+  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&me), sizeof me), 0);
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "discover.yaml"), opts);
+  core.start();
+  mavlink::Parser parser;
+  sockaddr_in hilsim{};
+  bool heard = false, acked = false, requested = false;
+  std::string uri, model;
+  std::uint8_t seq = 0;
+  auto send_request = [&](std::uint32_t msgid) {
+    mavlink::CommandLong c;
+    c.target_system = 1;
+    c.target_component = 100;
+    c.command = 512;  // MAV_CMD_REQUEST_MESSAGE
+    c.param1 = static_cast<float>(msgid);
+    const mavlink::Frame f = mavlink::pack(c, 255, 190, seq++);
+    sendto(fd, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&hilsim), sizeof hilsim);
+  };
+  testing::wait_for(
+      [&] {
+        std::uint8_t buf[2048];
+        sockaddr_in from{};
+        socklen_t len = sizeof from;
+        ssize_t n;
+        while ((n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len)) > 0) {
+          parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
+            mavlink::Heartbeat hb;
+            if (mavlink::unpack(f, hb) && f.compid == 100 && hb.type == 30 && !heard) {
+              heard = true;
+              hilsim = from;
+            }
+            mavlink::CommandAck a;
+            if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 512 && a.result == 0) acked = true;
+            mavlink::VideoStreamInformation v;
+            if (mavlink::unpack(f, v)) uri = std::string(v.uri.data(), strnlen(v.uri.data(), v.uri.size()));
+            mavlink::CameraInformation ci;
+            if (mavlink::unpack(f, ci)) model = std::string(reinterpret_cast<const char*>(ci.model_name.data()));
+          });
+        }
+        if (heard && !requested) {
+          send_request(269);
+          send_request(259);
+          requested = true;
+        }
+        return (!uri.empty() && !model.empty()) || core.sessions()[0]->finished();
+      },
+      30);
+  core.stop();
+  close(fd);
+  EXPECT_TRUE(heard) << "no camera heartbeat (component 100, MAV_TYPE_CAMERA)";
+  EXPECT_TRUE(acked);
+  EXPECT_EQ(uri, "udp://0.0.0.0:" + std::to_string(video_port));
+  EXPECT_EQ(model, "down");
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
