@@ -1,5 +1,6 @@
 #include "runtime/camera_mavlink.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -11,6 +12,7 @@ namespace hilsim::runtime {
 namespace {
 
 constexpr std::uint16_t kRequestMessage = 512, kRequestCameraInformation = 521, kRequestVideoStreamInformation = 2504;
+constexpr std::uint16_t kGimbalManagerPitchYaw = 1000, kMountControl = 205;
 constexpr std::uint32_t kCameraInformation = 259, kVideoStreamInformation = 269;
 
 template <std::size_t N, class T>
@@ -22,7 +24,28 @@ void copy_text(std::array<T, N>& out, const std::string& s) {
 }  // namespace
 
 CameraMavlink::CameraMavlink(std::uint8_t sysid, std::vector<render::CameraConfig> cameras)
-    : sysid_(sysid), cameras_(std::move(cameras)), seq_(cameras_.size(), 0) {}
+    : sysid_(sysid),
+      cameras_(std::move(cameras)),
+      seq_(cameras_.size(), 0),
+      gimbal_now_(cameras_.size(), Vec3::Constant(std::nan(""))),
+      gimbal_target_(cameras_.size(), Vec3::Constant(std::nan(""))) {}
+
+const Vec3* CameraMavlink::gimbal_step(double dt_s) {
+  const double max_step = kSlewDegPerS * dt_s;
+  for (std::size_t i = 0; i < cameras_.size(); ++i) {
+    if (!std::isfinite(gimbal_target_[i].x())) continue;
+    if (!std::isfinite(gimbal_now_[i].x())) {
+      // the first command starts from where the camera looks now
+      const render::CameraConfig& c = cameras_[i];
+      gimbal_now_[i] = c.stabilized ? c.gimbal_rpy_deg : c.rpy_deg;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const double d = gimbal_target_[i][k] - gimbal_now_[i][k];
+      gimbal_now_[i][k] += std::clamp(d, -max_step, max_step);
+    }
+  }
+  return gimbal_now_.data();
+}
 
 mavlink::Frame CameraMavlink::heartbeat(std::size_t i) {
   mavlink::Heartbeat h;
@@ -44,6 +67,21 @@ int CameraMavlink::answer(const mavlink::Frame& f, TimeNs t_ns, int* camera, mav
   *camera = static_cast<int>(i);
   const render::CameraConfig& cam = cameras_[i];
   const std::uint8_t comp = c.target_component;
+  if (c.command == kGimbalManagerPitchYaw || c.command == kMountControl) {
+    const bool pitchyaw = c.command == kGimbalManagerPitchYaw;
+    const double pitch = c.param1, roll = pitchyaw ? 0.0 : c.param2, yaw = pitchyaw ? c.param2 : c.param3;
+    mavlink::CommandAck ack;
+    ack.command = c.command;
+    ack.target_system = f.sysid;
+    ack.target_component = f.compid;
+    const bool ok = std::isfinite(pitch) && std::isfinite(roll) && std::isfinite(yaw);
+    ack.result = ok ? 0 : 2;  // MAV_RESULT_ACCEPTED : MAV_RESULT_DENIED
+    if (ok)
+      gimbal_target_[i] =
+          Vec3(std::clamp(roll, -45.0, 45.0), std::clamp(pitch, -120.0, 30.0), std::remainder(yaw, 360.0));
+    replies[0] = mavlink::pack(ack, sysid_, c.target_component, seq_[i]++);
+    return 1;
+  }
   std::uint32_t wanted = 0;
   if (c.command == kRequestMessage) wanted = static_cast<std::uint32_t>(std::lround(c.param1));
   if (c.command == kRequestCameraInformation) wanted = kCameraInformation;

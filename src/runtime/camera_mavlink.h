@@ -8,8 +8,12 @@
 // MAV_CMD_REQUEST_CAMERA_INFORMATION (521) and
 // MAV_CMD_REQUEST_VIDEO_STREAM_INFORMATION (2504) — with a COMMAND_ACK and
 // the message; the stream URI is udp://0.0.0.0:PORT of the camera's video.
-// Other commands to a camera are acknowledged UNSUPPORTED. Needs hilsim to
-// route the vehicle's MAVLink (link.route_mavlink).
+// Gimbal: MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW (1000: pitch, yaw in degrees,
+// yaw relative to the heading) and MAV_CMD_DO_MOUNT_CONTROL (205: pitch,
+// roll, yaw) to a camera point it (a stabilized gimbal from then on), moving
+// at most `kSlewDegPerS` per second of sim time, pitch within [-120, 30]
+// and roll within +-45 degrees. Other commands to a camera are acknowledged
+// UNSUPPORTED. Needs hilsim to route the vehicle's MAVLink (link.route_mavlink).
 //
 // Thread safety: none; the vehicle's thread.
 
@@ -18,6 +22,7 @@
 
 #include "common/time.h"
 #include "mavlink/frame.h"
+#include "math/types.h"
 #include "render/camera_model.h"
 
 namespace hilsim::runtime {
@@ -25,7 +30,11 @@ namespace hilsim::runtime {
 class CameraMavlink {
  public:
   static constexpr std::uint8_t kFirstComponent = 100;  // MAV_COMP_ID_CAMERA
+  static constexpr double kSlewDegPerS = 90.0;
   CameraMavlink(std::uint8_t sysid, std::vector<render::CameraConfig> cameras);
+
+  // the gimbals' angles after dt of sim time (one Vec3 per camera; x NaN: never commanded)
+  const Vec3* gimbal_step(double dt_s);
 
   // heartbeats due at sim time t (one per camera per second)
   template <class Post>
@@ -51,6 +60,7 @@ class CameraMavlink {
   std::uint8_t sysid_;
   std::vector<render::CameraConfig> cameras_;
   std::vector<std::uint8_t> seq_;
+  std::vector<Vec3> gimbal_now_, gimbal_target_;
   TimeNs next_heartbeat_ns_ = -1;
 };
 

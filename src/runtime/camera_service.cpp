@@ -19,6 +19,7 @@ struct CameraService::Sink {
   std::unique_ptr<camera::ShmFrameWriter> shm, shm_depth;
   std::unique_ptr<camera::UdpFrameSender> udp;
   std::unique_ptr<VideoStream> video;
+  render::CameraConfig config;  // this frame's (a commanded gimbal changes it)
   render::Frame frame;
   std::vector<std::uint8_t> depth_bytes;
 };
@@ -81,7 +82,8 @@ const CameraStats& CameraService::stats(std::size_t vehicle, std::size_t camera)
   return *stats_[vehicle][camera];
 }
 
-void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, const sim::RigidBodyState& x, bool wait) {
+void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, const sim::RigidBodyState& x, bool wait,
+                            const Vec3* gimbal_rpy_deg) {
   std::uint64_t queued = 0;
   for (std::size_t c = 0; c < cameras_[v].size(); ++c) {
     if (!render::camera_due(cameras_[v][c].rate_hz, sim_rate_hz_, step)) continue;
@@ -90,6 +92,8 @@ void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, cons
     r.t_ns = t_ns;
     r.queued_ns = io::monotonic_now_ns();
     r.x = x;
+    r.gimbal = gimbal_rpy_deg && std::isfinite(gimbal_rpy_deg[c].x());
+    if (r.gimbal) r.gimbal_rpy_deg = gimbal_rpy_deg[c];
     if (!queues_[v]->push(r)) {
       ++stats_[v][c]->dropped;  // the renderer is behind: this tick's frame is not made
       continue;
@@ -131,8 +135,15 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
     for (std::size_t v = 0; v < queues_.size(); ++v) {
       while (queues_[v]->try_pop(r)) {
         any = true;
-        const render::CameraConfig& c = cameras_[v][r.camera];
+        const render::CameraConfig& configured = cameras_[v][r.camera];
         Sink& s = *sinks_[v][r.camera];
+        render::CameraConfig& c = s.config;
+        c = configured;
+        if (r.gimbal) {
+          // a commanded gimbal holds its angles in the Earth frame
+          c.stabilized = true;
+          c.gimbal_rpy_deg = r.gimbal_rpy_deg;
+        }
         renderer->render(c, r.camera, v, r.t_ns, r.x, s.frame);
         const render::Frame& f = s.frame;
         camera::FrameHeader h;

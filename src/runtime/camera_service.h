@@ -53,8 +53,11 @@ class CameraService {
   CameraService(const CameraService&) = delete;
   CameraService& operator=(const CameraService&) = delete;
 
-  // after vehicle v's step k (state x at t); with wait, returns when the frames are out
-  void on_step(std::size_t vehicle, std::uint64_t step, TimeNs t_ns, const sim::RigidBodyState& x, bool wait);
+  // after vehicle v's step k (state x at t); with wait, returns when the frames are out.
+  // gimbal_rpy_deg (optional, one per camera, NaN x = none): commanded gimbal
+  // angles (a stabilized gimbal at that roll/pitch/relative yaw) for this frame
+  void on_step(std::size_t vehicle, std::uint64_t step, TimeNs t_ns, const sim::RigidBodyState& x, bool wait,
+               const Vec3* gimbal_rpy_deg = nullptr);
   bool any(std::size_t vehicle) const { return !cameras_[vehicle].empty(); }
   const CameraStats& stats(std::size_t vehicle, std::size_t camera) const;
   const std::vector<render::CameraConfig>& cameras(std::size_t vehicle) const { return cameras_[vehicle]; }
@@ -68,6 +71,8 @@ class CameraService {
     TimeNs t_ns = 0;
     TimeNs queued_ns = 0;
     sim::RigidBodyState x;
+    bool gimbal = false;
+    Vec3 gimbal_rpy_deg = Vec3::Zero();
   };
   struct Sink;
   void run(std::atomic<int>* ready, std::string* error);

@@ -512,7 +512,8 @@ void VehicleSession::step_vehicle() {
       camera_mavlink_->tick(vehicle_->time_ns(), [&](const mavlink::Frame& hb) { post_to_router(hb); });
     if (cameras_ && cameras_->any(camera_index_))
       cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,
-                        options_.sync == SyncMode::kLockstep);
+                        options_.sync == SyncMode::kLockstep,
+                        camera_mavlink_ ? camera_mavlink_->gimbal_step(1.0 / vehicle_->sim_rate_hz()) : nullptr);
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
     return;

@@ -563,3 +563,94 @@ TEST(Cameras, AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
+  const int gcs_port = testing::port_base() + 27;
+  const std::string yaml =
+      "scenario: {name: gimbal, duration_s: 3.0, realtime: false}\n"
+      "ground_stations: [udp:127.0.0.1:" +
+      std::to_string(gcs_port) +
+      "]\n"
+      "vehicles:\n"
+      "  - name: gim\n"
+      "    model: x500\n"
+      "    companion: none\n"
+      "    link: {kind: none, route_mavlink: true}\n"
+      "    cameras:\n"
+      "      - {name: front, width: 96, height: 64, fov_deg: 60, rate_hz: 25,\n"
+      "         gimbal: {mode: stabilized, pitch_deg: -90}}\n"
+      "world: {file: flat.xml}\n";
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  sockaddr_in me{};
+  me.sin_family = AF_INET;
+  me.sin_port = htons(static_cast<std::uint16_t>(gcs_port));
+  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&me), sizeof me), 0);
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "gimbal.yaml"), opts);
+  camera::ShmFrameReader shm(CameraService::shm_name("gim", "front"));
+  core.start();
+  mavlink::Parser parser;
+  sockaddr_in hilsim{};
+  bool heard = false, sent = false, acked = false;
+  std::int64_t sent_at_ns = 0;
+  double pitch_deg = -90, first_pitch_after = 0;
+  std::int64_t reached_ns = -1;
+  camera::FrameHeader h;
+  std::vector<std::uint8_t> px;
+  testing::wait_for(
+      [&] {
+        std::uint8_t buf[2048];
+        sockaddr_in from{};
+        socklen_t len = sizeof from;
+        ssize_t n;
+        while ((n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len)) > 0) {
+          parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
+            mavlink::Heartbeat hb;
+            if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
+              heard = true;
+              hilsim = from;
+            }
+            mavlink::CommandAck a;
+            if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 1000 && a.result == 0) acked = true;
+          });
+        }
+        if (heard && !sent) {
+          mavlink::CommandLong c;
+          c.target_system = 1;
+          c.target_component = 100;
+          c.command = 1000;  // MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW
+          c.param1 = -45;  // pitch
+          c.param2 = 0;  // yaw, relative to the heading
+          const mavlink::Frame f = mavlink::pack(c, 255, 190, 0);
+          sendto(fd, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&hilsim), sizeof hilsim);
+          sent = true;
+          sent_at_ns = h.sim_time_ns;
+        }
+        while (shm.read_newest(h, px)) {
+          const Quat q(h.camera_q[0], h.camera_q[1], h.camera_q[2], h.camera_q[3]);
+          const Vec3 axis = q * Vec3::UnitX();
+          pitch_deg = -std::asin(axis.z()) * 180.0 / kPi;
+          if (sent && first_pitch_after == 0 && pitch_deg > -89) first_pitch_after = pitch_deg;
+          if (reached_ns < 0 && std::abs(pitch_deg + 45) < 0.5) reached_ns = h.sim_time_ns;
+        }
+        return core.sessions()[0]->finished();
+      },
+      30);
+  core.stop();
+  close(fd);
+  EXPECT_TRUE(acked);
+  EXPECT_NEAR(pitch_deg, -45, 0.5) << "the camera looks 45 degrees down at the end";
+  ASSERT_GE(reached_ns, 0);
+  // 45 degrees at 90 deg/s: at least half a second after the command
+  EXPECT_GE(reached_ns - sent_at_ns, s_to_ns(0.45));
+  EXPECT_GT(first_pitch_after, -89.0);
+  EXPECT_LT(first_pitch_after, -46.0) << "it slews, it does not jump";
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
