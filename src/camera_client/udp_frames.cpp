@@ -1,5 +1,7 @@
 #include "camera_client/udp_frames.h"
 
+#include "camera_client/le_bytes.h"
+
 #include <arpa/inet.h>
 #include <netdb.h>
 #include <poll.h>
@@ -30,21 +32,14 @@ sockaddr_in address(const std::string& host, std::uint16_t port) {
   return a;
 }
 
-void put_u16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-std::uint16_t get_u16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
-
 }  // namespace
+
+using le::get_u16;
+using le::get_u32;
+using le::get_u64;
+using le::put_u16;
+using le::put_u32;
+using le::put_u64;
 
 UdpFrameSender::UdpFrameSender(const std::string& host, std::uint16_t port) {
   const sockaddr_in a = address(host, port);
@@ -74,7 +69,7 @@ bool UdpFrameSender::send(const FrameHeader& header, const std::uint8_t* payload
     put_u32(d, kChunkMagic);
     put_u16(d + 4, 1);
     put_u16(d + 6, header.camera);
-    for (int i = 0; i < 8; ++i) d[8 + i] = static_cast<std::uint8_t>(header.frame_id >> (8 * i));
+    put_u64(d + 8, header.frame_id);
     put_u16(d + 16, static_cast<std::uint16_t>(c));
     put_u16(d + 18, static_cast<std::uint16_t>(chunks));
     put_u32(d + 20, static_cast<std::uint32_t>(total));
@@ -136,8 +131,7 @@ bool UdpFrameReceiver::on_datagram(const std::uint8_t* d, std::size_t n, FrameHe
     return false;
   }
   const std::uint16_t camera = get_u16(d + 6);
-  std::uint64_t id = 0;
-  for (int i = 0; i < 8; ++i) id |= static_cast<std::uint64_t>(d[8 + i]) << (8 * i);
+  const std::uint64_t id = get_u64(d + 8);
   const std::uint16_t chunk = get_u16(d + 16), chunks = get_u16(d + 18);
   const std::uint32_t total = get_u32(d + 20);
   const std::size_t len = n - kChunkHeaderSize;

@@ -2,16 +2,12 @@
 
 #include <cmath>
 
+#include "world/world_config.h"
+
 #include "math/rotation.h"
 
 namespace hilsim::render {
 namespace {
-
-Vec3 vec3(const ConfigNode& n, const std::string& key, const Vec3& fallback) {
-  if (!n.has(key)) return fallback;
-  const std::vector<double> v = n.get_vector(key, 3, {});
-  return Vec3(v[0], v[1], v[2]);
-}
 
 Mat3 rot(const Vec3& rpy_deg) {
   return quat_from_euler({rpy_deg.x() * kDegToRad, rpy_deg.y() * kDegToRad, rpy_deg.z() * kDegToRad})
@@ -55,8 +51,8 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   }
   // any rate up to the sim rate: a frame is taken at the first step at or after each 1/rate
   c.rate_hz = n.get_double("rate_hz", c.rate_hz, 0.1, sim_rate_hz);
-  c.position_frd_m = vec3(n, "position_frd_m", c.position_frd_m);
-  c.rpy_deg = vec3(n, "rpy_deg", c.rpy_deg);
+  c.position_frd_m = world::config_vec3(n, "position_frd_m", c.position_frd_m);
+  c.rpy_deg = world::config_vec3(n, "rpy_deg", c.rpy_deg);
   const ConfigNode g = n["gimbal"];
   if (g.defined()) {
     g.expect_keys({"mode", "roll_deg", "pitch_deg", "yaw_deg"});

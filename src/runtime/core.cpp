@@ -16,12 +16,23 @@
 
 namespace hilsim::runtime {
 
+namespace {
+
+// where the scenario puts a vehicle (z = 0: on the ground, which Vehicle finds)
+sim::RigidBodyState scenario_pose(const VehicleConfig& vc) {
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
+  x.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+  return x;
+}
+
+}  // namespace
+
 std::unique_ptr<sim::Vehicle> make_vehicle(const Scenario& sc, const VehicleConfig& vc, const sim::WorldQuery* world) {
   sim::VehicleSetup setup;
   setup.name = vc.name;
   setup.sim_rate_hz = sc.sim_rate_hz;
-  setup.initial.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
-  setup.initial.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+  setup.initial = scenario_pose(vc);
   setup.start_on_ground = vc.pose.down_m == 0.0;
   setup.environment = sim::read_environment_config(sc.environment);
   setup.environment.origin = {sc.origin.lat_deg, sc.origin.lon_deg, sc.origin.alt_m};
@@ -52,8 +63,7 @@ std::shared_ptr<world::World> make_world(const Scenario& sc, std::vector<sim::Co
       throw ConfigError(sc.file + ": vehicle '" + vc.name + "': " + err.what());
     }
     e.name = vc.name;
-    e.initial.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
-    e.initial.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+    e.initial = scenario_pose(vc);
     if (shapes) shapes->push_back(e.shape);
     entries.push_back(std::move(e));
   }
@@ -94,8 +104,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         world::proto::CreateVehicle req;
         req.name = vc.name;
         req.model = vc.model;
-        req.p_ned_m = Vec3(vc.pose.north_m, vc.pose.east_m, vc.pose.down_m);
-        req.q_ned_body = quat_from_euler({0, 0, vc.pose.yaw_deg * kDegToRad});
+        req.p_ned_m = scenario_pose(vc).p_ned_m;
+        req.q_ned_body = scenario_pose(vc).q_ned_body;
         if (vc.world_sensors.defined()) {
           YAML::Emitter e;
           e << vc.world_sensors.yaml();

@@ -162,10 +162,7 @@ RemoteWorldLink::~RemoteWorldLink() {
 
 std::optional<double> RemoteWorldLink::raycast(const Vec3& origin, const Vec3& dir, double max_range_m) const {
   // the reported ground as a level plane
-  if (dir.z() <= 1e-9 || origin.z() > ground_z_) return std::nullopt;
-  const double d = (ground_z_ - origin.z()) / dir.z();
-  if (d > max_range_m) return std::nullopt;
-  return d;
+  return sim::FlatGround(ground_z_).raycast(origin, dir, max_range_m);
 }
 
 void RemoteWorldLink::exchange(TimeNs t_ns, const sim::RigidBodyState& x, bool wait) {

@@ -11,12 +11,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Vec3 vec3(const ConfigNode& parent, const std::string& key, const Vec3& fallback) {
-  if (!parent.has(key)) return fallback;
-  const std::vector<double> v = parent.get_vector(key, 3, {});
-  return Vec3(v[0], v[1], v[2]);
-}
-
 std::string resolve(const ConfigNode& node, const std::string& key, const std::string& base_dir, const char* what) {
   const std::string name = node.required(key).as<std::string>();
   if (name.empty()) node[key].fail(std::string("expected the path of ") + what);
@@ -57,7 +51,7 @@ ObjectMotion read_motion(const ConfigNode& m) {
     out.loop = m.get_bool("loop", out.loop);
   } else if (type == "oscillate") {
     out.type = ObjectMotion::Type::kOscillate;
-    out.axis_ned = vec3(m, "axis_ned", out.axis_ned);
+    out.axis_ned = config_vec3(m, "axis_ned", out.axis_ned);
     if (out.axis_ned.norm() < 1e-6) m["axis_ned"].fail("expected a non-zero axis");
     out.axis_ned.normalize();
     out.amplitude_m = m.get_double("amplitude_m", out.amplitude_m, 0.0, 1e4);
@@ -80,7 +74,7 @@ ObjectSpec read_object(const ConfigNode& o, const std::string& base_dir) {
   if (shape.empty()) o.fail("missing required key 'shape' (box, sphere, cylinder, capsule or mesh)");
   if (shape == "box") {
     s.shape = ObjectSpec::Shape::kBox;
-    s.size_m = vec3(o, "size_m", Vec3(-1, 0, 0));
+    s.size_m = config_vec3(o, "size_m", Vec3(-1, 0, 0));
     if (!o.has("size_m")) o.fail("a box needs size_m: [north, east, down] edges in metres");
     for (int i = 0; i < 3; ++i)
       if (!(s.size_m[i] > 0)) o["size_m"][static_cast<std::size_t>(i)].fail("expected a positive size");
@@ -98,8 +92,8 @@ ObjectSpec read_object(const ConfigNode& o, const std::string& base_dir) {
       o["mesh"].fail("expected an .obj or .stl file, got '" + ext + "'");
     s.mesh_scale = o.get_double("scale", 1.0, 1e-6, 1e6);
   }
-  s.position_ned_m = vec3(o, "position_ned_m", s.position_ned_m);
-  s.rpy_deg = vec3(o, "rpy_deg", s.rpy_deg);
+  s.position_ned_m = config_vec3(o, "position_ned_m", s.position_ned_m);
+  s.rpy_deg = config_vec3(o, "rpy_deg", s.rpy_deg);
   if (o.has("rgba")) {
     const std::vector<double> c = o.get_vector("rgba", 4, {});
     for (std::size_t i = 0; i < 4; ++i) {
@@ -139,6 +133,12 @@ ObjectSpec read_object_spec(const ConfigNode& node, const std::string& base_dir)
   return read_object(node, base_dir);
 }
 
+Vec3 config_vec3(const ConfigNode& parent, const std::string& key, const Vec3& fallback) {
+  if (!parent.has(key)) return fallback;
+  const std::vector<double> v = parent.get_vector(key, 3, {});
+  return Vec3(v[0], v[1], v[2]);
+}
+
 std::string find_world_file(const std::string& name_or_path, const std::string& base_dir) {
   const ConfigNode n = ConfigNode::load_string("file: '" + name_or_path + "'", "world");
   return resolve(n, "file", base_dir, "world file");
@@ -171,7 +171,7 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
     c.terrain.size_x_m = size[0];
     c.terrain.size_y_m = size[1];
     c.terrain.height_m = t.get_double("height_m", c.terrain.height_m, 1e-3, 1e4);
-    c.terrain.position_ned_m = vec3(t, "position_ned_m", Vec3::Zero());
+    c.terrain.position_ned_m = config_vec3(t, "position_ned_m", Vec3::Zero());
   }
 
   std::set<std::string> names;
@@ -192,7 +192,7 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
       s.expect_keys({"name", "position_ned_m", "attached_to", "power_w", "occlusion_factor"});
       SoundSpec sp;
       sp.name = s.required("name").as<std::string>();
-      sp.position_ned_m = vec3(s, "position_ned_m", Vec3::Zero());
+      sp.position_ned_m = config_vec3(s, "position_ned_m", Vec3::Zero());
       sp.attached_to = s.get_string("attached_to", "");
       if (!sp.attached_to.empty() && names.count(sp.attached_to) == 0)
         s["attached_to"].fail("no object named '" + sp.attached_to + "' in world.objects");
@@ -209,9 +209,9 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
       a.expect_keys({"name", "center_ned_m", "size_m"});
       AreaSpec ar;
       ar.name = a.required("name").as<std::string>();
-      ar.center_ned_m = vec3(a, "center_ned_m", Vec3::Zero());
+      ar.center_ned_m = config_vec3(a, "center_ned_m", Vec3::Zero());
       if (!a.has("size_m")) a.fail("missing required key 'size_m' ([north, east, down] edges)");
-      ar.size_m = vec3(a, "size_m", Vec3::Ones());
+      ar.size_m = config_vec3(a, "size_m", Vec3::Ones());
       if ((ar.size_m.array() <= 0).any()) a["size_m"].fail("expected positive sizes");
       c.areas.push_back(ar);
     }

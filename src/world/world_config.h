@@ -104,6 +104,11 @@ const char* object_shape_name(ObjectSpec::Shape shape);
 // ConfigError naming file, line and key.
 WorldConfig read_world_config(const ConfigNode& node, const std::string& base_dir);
 
+// a [x, y, z] list of finite numbers under `key`, or `fallback` when absent
+// (ConfigError naming the key otherwise); shared by the world's and the
+// cameras' readers
+Vec3 config_vec3(const ConfigNode& parent, const std::string& key, const Vec3& fallback);
+
 // one entry of `objects:` (as read_world_config reads it)
 ObjectSpec read_object_spec(const ConfigNode& node, const std::string& base_dir);
 

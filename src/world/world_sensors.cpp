@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "world/world_config.h"
+
 namespace hilsim::world {
 namespace {
-
-Vec3 vec3(const ConfigNode& n, const std::string& key, const Vec3& fallback) {
-  if (!n.has(key)) return fallback;
-  const std::vector<double> v = n.get_vector(key, 3, {});
-  return Vec3(v[0], v[1], v[2]);
-}
 
 double rate(const ConfigNode& n, double fallback, double sim_rate_hz) {
   const double r = n.get_double("rate_hz", fallback, 0.01, sim_rate_hz);
@@ -42,8 +38,8 @@ WorldSensorsConfig read_world_sensors_config(const ConfigNode& node, double sim_
                      "noise_m", "type"});
       RangeBeamConfig b;
       b.name = r.get_string("name", "range" + std::to_string(i));
-      b.position_frd_m = vec3(r, "position_frd_m", b.position_frd_m);
-      b.direction_frd = vec3(r, "direction_frd", b.direction_frd);
+      b.position_frd_m = config_vec3(r, "position_frd_m", b.position_frd_m);
+      b.direction_frd = config_vec3(r, "direction_frd", b.direction_frd);
       if (b.direction_frd.norm() < 1e-6) r["direction_frd"].fail("expected a non-zero direction");
       b.direction_frd.normalize();
       b.min_m = r.get_double("min_m", b.min_m, 0.0, 1e4);
@@ -71,7 +67,7 @@ WorldSensorsConfig read_world_sensors_config(const ConfigNode& node, double sim_
     c.lidar.min_m = l.get_double("min_m", c.lidar.min_m, 0.0, 1e4);
     c.lidar.max_m = l.get_double("max_m", c.lidar.max_m, c.lidar.min_m + 1e-3, 655.0);
     c.lidar.noise_m = l.get_double("noise_m", c.lidar.noise_m, 0.0, 10.0);
-    c.lidar.position_frd_m = vec3(l, "position_frd_m", c.lidar.position_frd_m);
+    c.lidar.position_frd_m = config_vec3(l, "position_frd_m", c.lidar.position_frd_m);
   }
   const ConfigNode m = node["microphone"];
   if (m.defined()) {
