@@ -1,47 +1,91 @@
 #!/usr/bin/env bash
-# The main job, headless: three reference autopilots (hilsim-autopilot, PX4-like,
-# lockstep SITL) flown by the hilsim core; a scripted ground station on
-# node-mavlink uploads a square mission to each through hilsim's Data Router
-# (UDP 14550), arms them, starts the missions and follows them until they have
-# landed and disarmed. Prints per-vehicle results and the timing summary, and
-# writes the timing figures (PNG) under out/demo/.
+# The main job, headless: the paper's case study (§6), vision-guided precision
+# landing. hilsim flies an x500 with a gimballed downward camera over
+# worlds/landing.xml; the reference autopilot (hilsim-autopilot, PX4-like,
+# lockstep SITL) flies the mission a scripted ground station on node-mavlink
+# uploads through hilsim's router (scenarios/vision_landing.plan: takeoff to
+# 12 m, a waypoint, the approach point 2 m N and 6 m E of the pad, precision
+# land); hilsim-companion sees only the camera's frames and the autopilot's
+# MAVLink, finds the pad and guides the landing. Prints progress, then the
+# result in the paper's terms, and writes figures under out/case-study/.
+#
+#   scripts/demo.sh [--guidance landing-target|offboard] [--cpu-cap F] [--rate-hz R]
+#                   [--out DIR] [--no-setup] [--seed N]
 set -uo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh || exit 1
-cmake --preset default >/dev/null || exit 1
-cmake --build --preset default -j "$(nproc)" --target hilsim hilsim-autopilot >/dev/null || exit 1
-
-out=out/demo
-rm -rf "$out"
-mkdir -p "$out/timing"
+guidance=landing-target
+out=out/case-study
+setup=1
+companion_extra=()
+seed=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --guidance) guidance="$2"; shift 2 ;;
+    --cpu-cap) companion_extra+=(--cpu-cap "$2"); shift 2 ;;
+    --rate-hz) companion_extra+=(--rate-hz "$2"); shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --no-setup) setup=0; shift ;;
+    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+case "$guidance" in
+  landing-target) plan=scenarios/vision_landing.plan ;;
+  offboard) plan=scenarios/vision_landing_offboard.plan ;;
+  *) echo "demo: --guidance must be landing-target or offboard, not '$guidance'" >&2; exit 2 ;;
+esac
+if [ "$setup" = 1 ]; then
+  scripts/setup.sh || exit 1
+  cmake --preset default >/dev/null || exit 1
+  echo "demo: building (first time: a few minutes)"
+  cmake --build --preset default -j "$(nproc)" --target hilsim hilsim-autopilot hilsim-companion >/dev/null || exit 1
+fi
 bin=build/apps
-vehicles=3
+rm -rf "$out"
+mkdir -p "$out/timing" "$out/frames"
+scenario=scenarios/vision_landing.yaml
+if [ -n "$seed" ]; then
+  sed "s/^  seed: .*/  seed: $seed/" "$scenario" > "$out/scenario.yaml"
+  # the world file is found next to the scenario or in the data directory
+  scenario="$out/scenario.yaml"
+fi
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 
-echo "demo: starting the ground station, the hilsim core and $vehicles autopilots (logs in $out/)"
-node tools/gcs/mission_gcs.js --port 14550 --vehicles "$(seq -s, 1 $vehicles)" --side 20 --alt 10 --timeout 300 \
-  > "$out/gcs.jsonl" 2> "$out/gcs.log" &
-gcs=$!
-"$bin/hilsim" run scenarios/demo_mission.yaml --timing-log "$out/timing" --quiet > "$out/core.txt" 2> "$out/core.log" &
+echo "demo: the case study — hilsim core, reference autopilot, companion ($guidance), ground station (logs in $out/)"
+"$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet > "$out/core.txt" 2> "$out/core.log" &
 core=$!
 pids+=("$core")
-for ((i = 0; i < vehicles; i++)); do
-  "$bin/hilsim-autopilot" -i "$i" --gcs none --offboard none --params none --timing-log "$out/timing" \
-    2> "$out/autopilot$i.log" &
-  pids+=("$!")
-done
+"$bin/hilsim-autopilot" -i 0 --gcs none --params none --timing-log "$out/timing" 2> "$out/autopilot.log" &
+pids+=("$!")
+"$bin/hilsim-companion" -i 0 --guidance "$guidance" --log "$out/companion.csv" --snapshots "$out/frames" \
+  --exit-when-landed "${companion_extra[@]}" > "$out/companion.txt" 2> "$out/companion.log" &
+companion=$!
+pids+=("$companion")
+node tools/gcs/mission_gcs.js --port 14550 --vehicles 1 --plan "$plan" --timeout 240 \
+  > "$out/gcs.jsonl" 2> "$out/gcs.log" &
+gcs=$!
 
-# progress while the missions fly
+# progress while it flies: the autopilot's and the companion's events as they come
+shown_a=0
+shown_c=0
 while kill -0 "$gcs" 2>/dev/null; do
-  sleep 5
-  kill -0 "$gcs" 2>/dev/null && echo "demo: flying... $(grep -c 'mission item reached\|reached' "$out"/autopilot*.log 2>/dev/null | awk -F: '{s+=$2} END {print s+0}') waypoint events so far"
+  sleep 2
+  n=$(wc -l < "$out/autopilot.log")
+  [ "$n" -gt "$shown_a" ] && sed -n "$((shown_a + 1)),${n}p" "$out/autopilot.log" |
+    grep -E "armed|mode |landed state|mission|precision|Takeoff|target|land" | sed 's/^/  /'
+  shown_a=$n
+  n=$(wc -l < "$out/companion.log")
+  [ "$n" -gt "$shown_c" ] && sed -n "$((shown_c + 1)),${n}p" "$out/companion.log" | grep -v "autopilot:" | sed 's/^/  /'
+  shown_c=$n
 done
 wait "$gcs"
 gcs_status=$?
-
-# stop the autopilots first, then the core (which writes its timing logs and summary)
+sleep 1
+kill -TERM "$companion" 2>/dev/null
+wait "$companion" 2>/dev/null
 for p in "${pids[@]:1}"; do kill -TERM "$p" 2>/dev/null; done
 kill -INT "$core" 2>/dev/null
 wait "$core" 2>/dev/null
@@ -49,20 +93,20 @@ wait 2>/dev/null
 pids=()
 
 echo
-echo "== per-vehicle results (ground station's view, through hilsim's router) =="
+echo "== ground station (through hilsim's router) =="
 cat "$out/gcs.jsonl"
+echo "== companion =="
+cat "$out/companion.txt"
 echo
-echo "== framework core =="
-cat "$out/core.txt"
-echo
-echo "== timing (paper Table 1 measures; figures in $out/figures) =="
-echo "(the scenario caps lockstep at 2x real time, so L_sim here includes the wait for the"
-echo " real-time pace; unpaced latency: build/bench/hilsim-bench-core, see docs/performance.md)"
-"$bin/hilsim" report "$out/timing" --out "$out/figures" --warmup 100
-echo
-if [ "$gcs_status" -eq 0 ]; then
-  echo "demo: OK — all $vehicles vehicles flew their missions, landed and disarmed"
-else
-  echo "demo: FAILED — see $out/gcs.jsonl and $out/*.log"
+build_py=$(sed -n 's/^HILSIM_PYTHON:[A-Z]*=//p' build/CMakeCache.txt 2>/dev/null)
+python=${build_py:-/usr/bin/python3}
+"$python" tools/report/case_study.py --timing "$out/timing" --companion "$out/companion.csv" --out "$out" \
+  --pad 0,0 --approach-height 12
+result=$?
+"$bin/hilsim" report "$out/timing" --out "$out/timing-figures" --warmup 100 > "$out/timing-report.txt" 2>&1
+echo "timing report (L_sim, T_sns, T_se): $out/timing-report.txt, figures in $out/timing-figures/"
+if [ "$gcs_status" -ne 0 ]; then
+  echo "demo: FAILED — the ground station did not see the mission through (see $out/gcs.jsonl and $out/*.log)"
+  exit 1
 fi
-exit "$gcs_status"
+exit "$result"

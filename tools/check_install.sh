@@ -15,7 +15,7 @@ unset HILSIM_DATA_DIR HILSIM_MODEL_PATH HILSIM_AIRFRAME_PATH
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-for f in bin/hilsim bin/hilsim-model bin/hilsim-autopilot include/hilsim/sim/model_plugin.h \
+for f in bin/hilsim bin/hilsim-model bin/hilsim-autopilot bin/hilsim-companion include/hilsim/sim/model_plugin.h \
          share/hilsim/presets/x500.yaml share/hilsim/airframes/4001_x500.yaml \
          share/hilsim/scenarios/x500_px4_sitl.yaml share/hilsim/tools/report/hilsim_report.py; do
   [ -e "$prefix/$f" ] || fail "$f not installed"

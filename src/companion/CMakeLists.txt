@@ -1,18 +1,28 @@
-# The companion computer's vision (paper §6): what a user's companion program
-# runs on the camera frames. Only OpenCV's core and imgproc.
+# The companion computer (paper §6): what a user's companion program runs —
+# the pad detector on the camera frames (OpenCV core + imgproc), the pad's
+# position from the autopilot's estimate, the guidance, and the MAVLink side
+# (frames in, frames out: no I/O). The program's loop (sockets, the camera
+# client, clocks) is its own library, hilsim::companion_node, on top.
 find_path(HILSIM_OPENCV_INCLUDE opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
 find_library(HILSIM_OPENCV_CORE NAMES opencv_core REQUIRED)
 find_library(HILSIM_OPENCV_IMGPROC NAMES opencv_imgproc REQUIRED)
+find_library(HILSIM_OPENCV_IMGCODECS NAMES opencv_imgcodecs REQUIRED)
 add_library(hilsim_opencv INTERFACE)
 target_include_directories(hilsim_opencv SYSTEM INTERFACE ${HILSIM_OPENCV_INCLUDE})
 target_link_libraries(hilsim_opencv INTERFACE ${HILSIM_OPENCV_IMGPROC} ${HILSIM_OPENCV_CORE})
 hilsim_library(companion
-  SOURCES pad_detector.cpp
-  DEPS hilsim::common
+  SOURCES pad_detector.cpp target_geometry.cpp landing_guidance.cpp vehicle_link.cpp
+  DEPS hilsim::common hilsim::math hilsim::mavlink
   PRIVATE_DEPS hilsim_opencv)
+hilsim_library(companion_node
+  SOURCES companion_node.cpp
+  DEPS hilsim::companion hilsim::camera_client hilsim::io hilsim::mavlink
+  PRIVATE_DEPS hilsim_opencv ${HILSIM_OPENCV_IMGCODECS})
+set(COMPANION_TESTS test/target_geometry_test.cpp test/landing_guidance_test.cpp test/vehicle_link_test.cpp)
 if(TARGET hilsim_render)
-  # the detector on frames the simulator renders
-  hilsim_tests(companion
-    SOURCES test/pad_detector_test.cpp
-    DEPS hilsim::companion hilsim::render)
+  # the detector and the geometry on frames the simulator renders
+  list(APPEND COMPANION_TESTS test/pad_detector_test.cpp)
 endif()
+hilsim_tests(companion
+  SOURCES ${COMPANION_TESTS}
+  DEPS hilsim::companion $<$<TARGET_EXISTS:hilsim_render>:hilsim::render>)

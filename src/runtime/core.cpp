@@ -85,6 +85,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     // enough rows for the whole run at the IMU rate, within reason
     const double secs = so.duration_s > 0 ? so.duration_s : 600.0;
     so.timing_rows = static_cast<std::size_t>(std::min(4.0e6, secs * 1000.0 + 1000.0));
+    so.truth_rows = static_cast<std::size_t>(std::min(1.0e6, secs * 50.0 + 100.0));
   }
   const bool realtime = options_.realtime.value_or(scenario_.realtime);
 
@@ -304,6 +305,7 @@ void FrameworkCore::stop() {
     mkdir(options_.timing_dir.c_str(), 0755);
     for (auto& s : sessions_) {
       s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv");
+      s->truth_track().write_csv(options_.timing_dir + "/truth_" + s->name() + ".csv");
       if (scenario_.has_world) write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts());
     }
   }

@@ -70,4 +70,40 @@ class TimingLog {
 // impacts_<vehicle>.csv: sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns
 void write_impacts_csv(const std::string& path, const std::vector<ImpactRecord>& impacts);
 
+// The vehicle's true state at a fixed rate of sim time, for results that are
+// judged against the truth (the case study's landing error, flight paths):
+// a preallocated ring like TimingLog's, written as truth_<vehicle>.csv:
+//   sim_time_us,north_m,east_m,down_m,vn_m_s,ve_m_s,vd_m_s,qw,qx,qy,qz,on_ground
+struct TruthSample {
+  std::uint64_t sim_time_us = 0;
+  float p_ned_m[3] = {0, 0, 0};
+  float v_ned_m_s[3] = {0, 0, 0};
+  float q_ned_body[4] = {1, 0, 0, 0};  // w, x, y, z
+  bool on_ground = false;
+};
+
+class TruthTrack {
+ public:
+  TruthTrack(std::size_t capacity = 0, std::uint64_t interval_us = 20000)
+      : rows_(capacity), interval_us_(interval_us) {}
+  bool enabled() const { return !rows_.empty(); }
+  // whether a sample is due at this sim time (the first, then every interval)
+  bool due(std::uint64_t sim_time_us) const { return enabled() && (next_ == 0 || sim_time_us >= next_due_us_); }
+  void record(const TruthSample& s) {
+    if (rows_.empty()) return;
+    rows_[next_ % rows_.size()] = s;
+    ++next_;
+    next_due_us_ = s.sim_time_us + interval_us_;
+  }
+  std::uint64_t rows_written() const { return next_; }
+  // throws std::runtime_error naming the file
+  void write_csv(const std::string& path) const;
+
+ private:
+  std::vector<TruthSample> rows_;
+  std::uint64_t interval_us_;
+  std::uint64_t next_ = 0;
+  std::uint64_t next_due_us_ = 0;
+};
+
 }  // namespace hilsim::runtime

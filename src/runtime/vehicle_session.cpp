@@ -46,6 +46,7 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
       publisher_(static_cast<std::uint8_t>(config.sysid)),
       router_link_(config.name, 1024),
       timing_(options.timing_rows),
+      truth_(options.truth_rows),
       world_messages_(static_cast<std::uint8_t>(config.sysid)) {
   if (options.timing_rows > 0) impacts_.reserve(4096);
   // one exchange = sim steps until the IMU's next sample
@@ -331,6 +332,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
     r->world_ns = exchange_world_ns_;
   }
   exchange_world_ns_ = 0;
+  record_truth();
   last_sensor_time_us_ = time_usec;
   ++exchange_k_;
   ++stats_.exchanges;
@@ -387,6 +389,24 @@ void VehicleSession::attach_remote_world(std::unique_ptr<RemoteWorldLink> link,
     area_texts_[0].push_back("area " + std::to_string(i) + ": left");
     area_texts_[1].push_back("area " + std::to_string(i) + ": entered");
   }
+}
+
+void VehicleSession::record_truth() {
+  const std::uint64_t t_us = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
+  if (!truth_.due(t_us)) return;
+  const sim::KinematicSample& k = vehicle_->truth();
+  TruthSample s;
+  s.sim_time_us = t_us;
+  for (int i = 0; i < 3; ++i) {
+    s.p_ned_m[i] = static_cast<float>(k.state.p_ned_m(i));
+    s.v_ned_m_s[i] = static_cast<float>(k.state.v_ned_m_s(i));
+  }
+  s.q_ned_body[0] = static_cast<float>(k.state.q_ned_body.w());
+  s.q_ned_body[1] = static_cast<float>(k.state.q_ned_body.x());
+  s.q_ned_body[2] = static_cast<float>(k.state.q_ned_body.y());
+  s.q_ned_body[3] = static_cast<float>(k.state.q_ned_body.z());
+  s.on_ground = k.on_ground;
+  truth_.record(s);
 }
 
 void VehicleSession::note_reaction_applied(TimeNs now_ns) {
@@ -606,6 +626,7 @@ void VehicleSession::on_servo_datagram(const std::uint8_t* data, std::size_t len
     r->world_ns = exchange_world_ns_;
   }
   exchange_world_ns_ = 0;
+  record_truth();
   ++exchange_k_;
   ++stats_.exchanges;
   if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {

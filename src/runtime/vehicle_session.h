@@ -67,6 +67,7 @@ struct SessionOptions {
   double speed = 0;  // lockstep real-time factor cap (0: unlimited)
   double duration_s = 0;  // sim seconds; 0: until stopped
   std::size_t timing_rows = 0;  // timing-log capacity (0: off)
+  std::size_t truth_rows = 0;  // truth-track capacity at 50 Hz of sim time (0: off)
   std::uint64_t start_unix_us = 0;  // SYSTEM_TIME base
   bool quiet = false;  // no log lines (tests)
 };
@@ -120,6 +121,7 @@ class VehicleSession {
   const sim::Vehicle& vehicle() const { return *vehicle_; }
   const SessionStats& stats() const { return stats_; }
   const TimingLog& timing() const { return timing_; }
+  const TruthTrack& truth_track() const { return truth_; }
   // collisions with their L_impact (kept while the timing log is on, up to 4096)
   const std::vector<ImpactRecord>& impacts() const { return impacts_; }
   router::QueueLink& router_link() { return router_link_; }
@@ -178,6 +180,7 @@ class VehicleSession {
   ArduPilotJsonLink ardupilot_;
   router::QueueLink router_link_;
   TimingLog timing_;
+  TruthTrack truth_;
 
   io::Reactor* reactor_ = nullptr;
   std::unique_ptr<io::Endpoint> link_;
@@ -222,6 +225,7 @@ class VehicleSession {
   std::vector<ImpactRecord> impacts_;  // reserved when timing is on
   int pending_impact_ = -1;  // impacts_ index found after the last step, reaction not applied yet
   TimeNs pending_impact_wall_ns_ = 0;
+  void record_truth();  // a truth-track sample when one is due
   void note_reaction_applied(TimeNs now_ns);
   world::WorldSensorsConfig remote_sensors_;
   void post_to_router(const mavlink::Frame& f);

@@ -8,6 +8,9 @@
 //
 //   node mission_gcs.js [--port 14550] [--vehicles 1,2,3] [--side 20] [--alt 10]
 //                       [--timeout 120] [--land rtl|land] [--reply last|first|all]
+//                       [--plan FILE.plan]
+// --plan: upload a QGroundControl plan file (its mission's SimpleItems, in
+// order, as QGroundControl would) instead of the built-in square.
 // --reply: whom it answers. last (default): the address it heard last;
 // first: only the first address it ever heard (pymavlink's udpin, many
 // scripts); all: every address it has heard (QGroundControl).
@@ -25,6 +28,20 @@ const side = Number(opt('side', 20));
 const alt = Number(opt('alt', 10));
 const timeoutS = Number(opt('timeout', 120));
 const landMode = opt('land', 'rtl');
+const planFile = opt('plan', '');
+let plan = null;
+if (planFile) {
+  try {
+    plan = JSON.parse(require('fs').readFileSync(planFile, 'utf8'));
+  } catch (e) {
+    console.error(`mission_gcs: --plan ${planFile}: ${e.message}`);
+    process.exit(2);
+  }
+  if (plan.fileType !== 'Plan' || !plan.mission || !Array.isArray(plan.mission.items)) {
+    console.error(`mission_gcs: --plan ${planFile}: not a QGroundControl plan (fileType "Plan", mission.items)`);
+    process.exit(2);
+  }
+}
 
 const replyTo = opt('reply', 'last');
 if (!['last', 'first', 'all'].includes(replyTo)) {
@@ -65,7 +82,27 @@ for (const id of vehicles) {
                 statustext: [], lastSend: 0, ackResult: null, closest: {}, askedRate: false };
 }
 
+function planMission(v) {
+  const items = [];
+  for (const [k, it] of plan.mission.items.entries()) {
+    if (it.type !== 'SimpleItem' || !Array.isArray(it.params) || it.params.length !== 7) {
+      console.error(`mission_gcs: --plan ${planFile}: mission item ${k}: expected a SimpleItem with 7 params`);
+      process.exit(2);
+    }
+    const m = new common.MissionItemInt();
+    const p = it.params.map((x) => (x === null ? NaN : Number(x)));
+    m.targetSystem = v.id; m.targetComponent = 1; m.seq = items.length; m.frame = it.frame;
+    m.command = it.command; m.current = 0; m.autocontinue = it.autoContinue === false ? 0 : 1;
+    m.param1 = p[0]; m.param2 = p[1]; m.param3 = p[2]; m.param4 = p[3];
+    m.x = Math.round((Number.isNaN(p[4]) ? 0 : p[4]) * 1e7); m.y = Math.round((Number.isNaN(p[5]) ? 0 : p[5]) * 1e7);
+    m.z = p[6]; m.missionType = 0;
+    items.push(m);
+  }
+  return items;
+}
+
 function buildMission(v) {
+  if (plan) return planMission(v);
   const h = v.home;
   const pts = [[side, 0], [side, side], [0, side], [0, 0]];
   const items = [];

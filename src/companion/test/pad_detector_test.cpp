@@ -70,6 +70,32 @@ TEST(PadDetector, FindsItOffCentreAndWithAFixedCameraOnATiltedVehicle) {
   expect_pad_at_its_projection(Vec3(1, 1, -8), {8 * kDegToRad, -5 * kDegToRad, 0.3}, false, 2.0);
 }
 
+TEST(PadDetector, CloseToThePadItTracksTheInnerRingsWithAnExpectedSize) {
+  PadDetector d;
+  render::CameraConfig cam = render::with_fov(render::CameraConfig{}, 60.0);
+  // camera height over the pad: the outer rings are cut off; at 0.5 m the
+  // vehicle's shadow lies across the white ring
+  for (double h : {1.2, 0.8, 0.5}) {
+    const Vec3 p(0.05, -0.04, -h - 0.1 - 0.002);
+    render::Frame f = field().view(p, {});
+    const auto want = render::project(cam, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(0, 0, -0.002));
+    ASSERT_TRUE(want);
+    if (h < 1.0) {
+      EXPECT_FALSE(d.detect(f.rgb.data(), f.width, f.height, f.width * 3).found) << "no hint, " << h << " m";
+    }
+    // a tracker's expectation, 20 % off
+    const double expected = 1.2 * cam.fx * 1.0 / h;
+    const PadDetection got = d.detect(f.rgb.data(), f.width, f.height, f.width * 3, expected);
+    ASSERT_TRUE(got.found) << "from " << h << " m";
+    EXPECT_NEAR(got.u, want->x(), 2.0) << h << " m";
+    EXPECT_NEAR(got.v, want->y(), 2.0) << h << " m";
+    EXPECT_NEAR(got.outer_a_px, cam.fx / h, 0.05 * cam.fx / h) << h << " m";  // the scale: the pad's distance
+    EXPECT_GT(got.confidence, 0.5);
+    // an expectation twice too large finds nothing that fits
+    EXPECT_FALSE(d.detect(f.rgb.data(), f.width, f.height, f.width * 3, 2.5 * cam.fx / h).found) << h << " m";
+  }
+}
+
 TEST(PadDetector, TheDistractorsAreNotAPad) {
   PadDetector d;
   // over the black disc (7 m W, 5 m N) and the white mat (6 m S, 6 m E), the pad out of view

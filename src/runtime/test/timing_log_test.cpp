@@ -32,6 +32,34 @@ TEST(TimingLog, RingKeepsTheNewestRowsAndWritesCsv) {
   EXPECT_THROW(log.write_csv("/nonexistent/x.csv"), std::runtime_error);
 }
 
+TEST(TruthTrack, SamplesAtItsIntervalAndWritesCsv) {
+  TruthTrack track(100, 20000);
+  int recorded = 0;
+  for (std::uint64_t t = 0; t <= 100000; t += 4000) {  // 250 Hz steps for 0.1 s
+    if (!track.due(t)) continue;
+    TruthSample s;
+    s.sim_time_us = t;
+    s.p_ned_m[2] = -0.5f * static_cast<float>(recorded);
+    s.on_ground = recorded == 0;
+    track.record(s);
+    ++recorded;
+  }
+  EXPECT_EQ(recorded, 6);  // 0, 20, 40, 60, 80, 100 ms
+  const std::string path = ::testing::TempDir() + "/truth_t.csv";
+  track.write_csv(path);
+  std::ifstream in(path);
+  std::string header, first, line, last;
+  std::getline(in, header);
+  std::getline(in, first);
+  while (std::getline(in, line)) last = line;
+  EXPECT_EQ(header, "sim_time_us,north_m,east_m,down_m,vn_m_s,ve_m_s,vd_m_s,qw,qx,qy,qz,on_ground");
+  EXPECT_EQ(first.substr(0, 2), "0,");
+  EXPECT_EQ(first.back(), '1');
+  EXPECT_EQ(last.substr(0, 23), "100000,0.0000,0.0000,-2");
+  EXPECT_FALSE(TruthTrack().enabled());
+  EXPECT_FALSE(TruthTrack().due(0));
+}
+
 }  // namespace
 }  // namespace hilsim::runtime
 
