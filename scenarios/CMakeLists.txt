@@ -31,6 +31,26 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
                        PROPERTIES LABELS "mission;world" TIMEOUT 200)
 endif()
 
+# the paper's case study end to end (scripts/demo.sh, the README's main
+# command): the reference autopilot, hilsim-companion on the rendered camera,
+# a node-mavlink ground station; each prints its landing error and passes
+# only within the error target. Serial: fixed ports, and the renderer wants
+# the CPU.
+if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
+  set(demo ${PROJECT_SOURCE_DIR}/scripts/demo.sh --no-setup --build ${PROJECT_BINARY_DIR})
+  set(cs_out ${PROJECT_BINARY_DIR}/test-out)
+  # the paper's geometry (2 m N, 6 m E, 12 m), LANDING_TARGET to the autopilot's precision landing
+  add_test(NAME case_study.vision_landing_landing_target COMMAND ${demo} --out ${cs_out}/cs-landing-target)
+  # the same with the paper's own method: the companion flies the descent (offboard setpoints)
+  add_test(NAME case_study.vision_landing_offboard COMMAND ${demo} --guidance offboard --out ${cs_out}/cs-offboard)
+  # another approach point (the pad 4 m N, 3 m E of it, 10 m up) in a stronger wind
+  add_test(NAME case_study.offset_approach_stronger_wind
+           COMMAND ${demo} --approach -4,-3,10 --wind 3.0,-2.0 --seed 17 --max-error-cm 8 --out ${cs_out}/cs-offset-wind)
+  set_tests_properties(case_study.vision_landing_landing_target case_study.vision_landing_offboard
+                       case_study.offset_approach_stronger_wind
+                       PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
 # a real PX4 SITL (HILSIM_PX4_BUILD, docs/autopilots/px4.md) flies the shipped
 # presets with a first-sender ground station; skipped (exit 77) without it
 if(HILSIM_BUILD_TESTS AND TARGET hilsim)

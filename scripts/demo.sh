@@ -9,8 +9,15 @@
 # MAVLink, finds the pad and guides the landing. Prints progress, then the
 # result in the paper's terms, and writes figures under out/case-study/.
 #
-#   scripts/demo.sh [--guidance landing-target|offboard] [--cpu-cap F] [--rate-hz R]
-#                   [--out DIR] [--no-setup] [--seed N]
+#   scripts/demo.sh [--guidance landing-target|offboard] [--cpu-cap F] [--rate-hz R] [--pair capture|latest]
+#                   [--approach N,E,H] [--seed N] [--wind N,E] [--max-error-cm C] [--max-descent-s S]
+#                   [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
+#                   [--out DIR] [--build DIR] [--no-setup]
+# --autopilot px4: an unmodified PX4 SITL instead of the reference autopilot,
+# started by hilsim (--px4, or $HILSIM_PX4_BUILD); docs/case-study.md.
+# --approach: the approach point from the pad (default 2,6,12, the paper's);
+# --cpu-cap / --rate-hz / --pair: the companion as a slower computer, its
+# measurement paired with the estimate at capture or at release (docs/case-study.md).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 guidance=landing-target
@@ -18,22 +25,47 @@ out=out/case-study
 setup=1
 companion_extra=()
 seed=""
+approach=2,6,12
+wind=""
+build=build
+max_error=5
+max_descent=25
+autopilot=reference
+px4_build=${HILSIM_PX4_BUILD:-}
 while [ $# -gt 0 ]; do
   case "$1" in
     --guidance) guidance="$2"; shift 2 ;;
     --cpu-cap) companion_extra+=(--cpu-cap "$2"); shift 2 ;;
     --rate-hz) companion_extra+=(--rate-hz "$2"); shift 2 ;;
+    --pair) companion_extra+=(--pair "$2"); shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
+    --approach) approach="$2"; shift 2 ;;
+    --wind) wind="$2"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    --max-error-cm) max_error="$2"; shift 2 ;;
+    --max-descent-s) max_descent="$2"; shift 2 ;;
+    --autopilot) autopilot="$2"; shift 2 ;;
+    --px4) px4_build="$2"; shift 2 ;;
     --no-setup) setup=0; shift ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
     *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 case "$guidance" in
-  landing-target) plan=scenarios/vision_landing.plan ;;
-  offboard) plan=scenarios/vision_landing_offboard.plan ;;
+  landing-target) plan_end=land ;;
+  offboard) plan_end=loiter ;;
   *) echo "demo: --guidance must be landing-target or offboard, not '$guidance'" >&2; exit 2 ;;
+esac
+case "$autopilot" in
+  reference) ;;
+  px4)
+    if [ -z "$px4_build" ] || [ ! -x "$px4_build/bin/px4" ]; then
+      echo "demo: --autopilot px4 needs a PX4 SITL build: --px4 PX4-Autopilot/build/px4_sitl_default (or HILSIM_PX4_BUILD)" >&2
+      exit 2
+    fi
+    px4_build=$(cd "$px4_build" && pwd) ;;
+  *) echo "demo: --autopilot must be reference or px4, not '$autopilot'" >&2; exit 2 ;;
 esac
 if [ "$setup" = 1 ]; then
   scripts/setup.sh || exit 1
@@ -41,25 +73,48 @@ if [ "$setup" = 1 ]; then
   echo "demo: building (first time: a few minutes)"
   cmake --build --preset default -j "$(nproc)" --target hilsim hilsim-autopilot hilsim-companion >/dev/null || exit 1
 fi
-bin=build/apps
+bin=$build/apps
+build_py=$(sed -n 's/^HILSIM_PYTHON:[A-Z]*=//p' "$build/CMakeCache.txt" 2>/dev/null)
+python=${build_py:-/usr/bin/python3}
 rm -rf "$out"
 mkdir -p "$out/timing" "$out/frames"
+# the mission, as a QGroundControl plan (the paper's by default: scenarios/vision_landing.plan)
+plan="$out/mission.plan"
+"$python" tools/gcs/landing_plan.py "$plan" --approach="$approach" --end "$plan_end" || exit 2
+approach_h=${approach##*,}
 scenario=scenarios/vision_landing.yaml
-if [ -n "$seed" ]; then
-  sed "s/^  seed: .*/  seed: $seed/" "$scenario" > "$out/scenario.yaml"
-  # the world file is found next to the scenario or in the data directory
+if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ]; then
+  # a copy with another seed or mean wind; PX4 serves its own MAVLink, so
+  # hilsim does not route the simulator link (the world file is found in the
+  # data directory)
+  route=true
+  [ "$autopilot" = px4 ] && route=false
+  sed -e "${seed:+s/^  seed: .*/  seed: $seed/}" \
+      -e "${wind:+s/mean_ned_m_s: \[[^]]*\]/mean_ned_m_s: [$wind, 0.0]/}" \
+      -e "s/route_mavlink: true/route_mavlink: $route/" scenarios/vision_landing.yaml > "$out/scenario.yaml"
   scenario="$out/scenario.yaml"
 fi
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 
-echo "demo: the case study — hilsim core, reference autopilot, companion ($guidance), ground station (logs in $out/)"
-"$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet > "$out/core.txt" 2> "$out/core.log" &
-core=$!
-pids+=("$core")
-"$bin/hilsim-autopilot" -i 0 --gcs none --params none --timing-log "$out/timing" 2> "$out/autopilot.log" &
-pids+=("$!")
+echo "demo: the case study — hilsim core, $autopilot autopilot, companion ($guidance), ground station (logs in $out/)"
+if [ "$autopilot" = px4 ]; then
+  # hilsim starts PX4 (none_iris airframe + scenarios/px4/x500.env); its log is the "autopilot" log here
+  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet --px4 "$px4_build" --px4-out "$out/px4" \
+    > "$out/core.txt" 2> "$out/core.log" &
+  core=$!
+  pids+=("$core")
+  for _ in $(seq 50); do [ -f "$out/px4/x500_0/px4.log" ] && break; sleep 0.2; done
+  ln -sf px4/x500_0/px4.log "$out/autopilot.log"
+  touch "$out/autopilot.log"
+else
+  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet > "$out/core.txt" 2> "$out/core.log" &
+  core=$!
+  pids+=("$core")
+  "$bin/hilsim-autopilot" -i 0 --gcs none --params none --timing-log "$out/timing" 2> "$out/autopilot.log" &
+  pids+=("$!")
+fi
 "$bin/hilsim-companion" -i 0 --guidance "$guidance" --log "$out/companion.csv" --snapshots "$out/frames" \
   --exit-when-landed "${companion_extra[@]}" > "$out/companion.txt" 2> "$out/companion.log" &
 companion=$!
@@ -75,7 +130,7 @@ while kill -0 "$gcs" 2>/dev/null; do
   sleep 2
   n=$(wc -l < "$out/autopilot.log")
   [ "$n" -gt "$shown_a" ] && sed -n "$((shown_a + 1)),${n}p" "$out/autopilot.log" |
-    grep -E "armed|mode |landed state|mission|precision|Takeoff|target|land" | sed 's/^/  /'
+    grep -aiE "armed|mode |landed state|mission|precision|takeoff|target|land" | sed 's/^/  /'
   shown_a=$n
   n=$(wc -l < "$out/companion.log")
   [ "$n" -gt "$shown_c" ] && sed -n "$((shown_c + 1)),${n}p" "$out/companion.log" | grep -v "autopilot:" | sed 's/^/  /'
@@ -98,10 +153,8 @@ cat "$out/gcs.jsonl"
 echo "== companion =="
 cat "$out/companion.txt"
 echo
-build_py=$(sed -n 's/^HILSIM_PYTHON:[A-Z]*=//p' build/CMakeCache.txt 2>/dev/null)
-python=${build_py:-/usr/bin/python3}
 "$python" tools/report/case_study.py --timing "$out/timing" --companion "$out/companion.csv" --out "$out" \
-  --pad 0,0 --approach-height 12
+  --pad 0,0 --approach="${approach%,*}" --approach-height "$approach_h" --max-error-cm "$max_error" --max-descent-s "$max_descent"
 result=$?
 "$bin/hilsim" report "$out/timing" --out "$out/timing-figures" --warmup 100 > "$out/timing-report.txt" 2>&1
 echo "timing report (L_sim, T_sns, T_se): $out/timing-report.txt, figures in $out/timing-figures/"

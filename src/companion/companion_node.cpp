@@ -233,7 +233,7 @@ class Companion {
       k = {header_.intrinsics[0], header_.intrinsics[1], header_.intrinsics[2], header_.intrinsics[3]};
     const bool found = detection_.found && detection_.confidence >= o_.min_confidence;
     std::optional<Vec3> pad;
-    const std::optional<VehicleEstimate> est = link_.estimate_at(t_us);
+    const std::optional<VehicleEstimate> est = o_.pair_at_capture ? link_.estimate_at(t_us) : link_.latest();
     if (found && est) pad = pad_in_local_ned_m(detection_, k, o_.mount, o_.pad_radius_m, est->p_ned_m, est->q_ned_body);
     if (found) ++detected_;
     if (pad) {
@@ -356,7 +356,8 @@ const char* companion_usage() {
          "                        [--guidance landing-target|offboard] [--pad-radius M] [--gimbal R,P,Y | --mount "
          "R,P,Y]\n"
          "                        [--camera-frd X,Y,Z] [--intrinsics FX,FY,CX,CY] [--rate-hz R] [--cpu-cap F]\n"
-         "                        [--log FILE.csv] [--snapshots DIR] [--duration S] [--exit-when-landed] [--quiet]\n"
+         "                        [--pair capture|latest] [--log FILE.csv] [--snapshots DIR] [--duration S]\n"
+         "                        [--exit-when-landed] [--quiet]\n"
          "  -i N                 vehicle instance (default 0)\n"
          "  --camera SPEC        frames (default shm:/hilsim-x500_N-down)\n"
          "  --mavlink SPEC       the autopilot's onboard link (default udp-server:127.0.0.1:14540+N)\n"
@@ -369,6 +370,8 @@ const char* companion_usage() {
          "  --intrinsics ...     calibration in pixels (default: what the frames carry)\n"
          "  --rate-hz R          process at most R frames per second of frame time\n"
          "  --cpu-cap F          behave as a computer F times as fast as this one (0 < F <= 1)\n"
+         "  --pair P             capture: a frame meets the estimate of its capture time (default);\n"
+         "                       latest: the newest estimate when the result is ready (naive)\n"
          "  --log FILE.csv       a row per processed frame; --snapshots DIR: annotated frames as PNG\n"
          "  --exit-when-landed   stop once the vehicle has landed and disarmed\n";
 }
@@ -416,6 +419,11 @@ CompanionOptions parse_companion_options(int argc, char** argv) {
       o.max_rate_hz = parse_number(a, value(), 0.1, 1000);
     } else if (a == "--cpu-cap") {
       o.cpu_cap = parse_number(a, value(), 0.001, 1.0);
+    } else if (a == "--pair") {
+      const std::string p = value();
+      if (p != "capture" && p != "latest")
+        throw std::invalid_argument("--pair: expected capture or latest, got '" + p + "'");
+      o.pair_at_capture = p == "capture";
     } else if (a == "--min-confidence") {
       o.min_confidence = parse_number(a, value(), 0, 1);
     } else if (a == "--log") {

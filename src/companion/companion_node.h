@@ -37,6 +37,10 @@ struct CompanionOptions {
   double max_rate_hz = 0;  // process at most this many frames per second (0: every frame)
   double cpu_cap = 1.0;
   double min_confidence = 0.5;
+  // pair each frame with the estimate at its capture time (default), or with
+  // the newest one when its result is ready — what a naive companion does;
+  // with a slow computer the difference is the processing delay
+  bool pair_at_capture = true;
   std::string log_path;
   std::string snapshot_dir;
   int snapshots = 6;

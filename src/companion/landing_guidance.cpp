@@ -35,6 +35,10 @@ void LandingGuidance::on_pad(double t_s, const Vec3& pad) {
     n_window_ = 0;
   }
   rejected_in_row_ = 0;
+  if (have_pad_ && t_s > last_pad_s_) {
+    const double dt = std::min(t_s - last_pad_s_, 5.0);
+    interval_s_ = interval_s_ > 0 ? 0.8 * interval_s_ + 0.2 * dt : dt;
+  }
   window_[next_window_] = pad;
   next_window_ = (next_window_ + 1) % kWindow;
   n_window_ = std::min(n_window_ + 1, kWindow);
@@ -76,7 +80,7 @@ LandingGuidance::Output LandingGuidance::update(const Vehicle& v) {
   last_update_s_ = t;
   if (config_.method != GuidanceMethod::kOffboard) return out;
   const double since_pad = t - last_pad_s_;
-  const bool fresh = have_pad_ && since_pad <= config_.lost_pause_s;
+  const bool fresh = have_pad_ && since_pad <= std::max(config_.lost_pause_s, 2.5 * interval_s_);
   switch (phase_) {
     case Phase::kWait:
       if (v.armed && v.in_air && v.at_last_item && v.v_ned_m_s.norm() < config_.settle_speed_m_s) {

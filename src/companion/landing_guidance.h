@@ -20,7 +20,9 @@
 //                               autopilot lands and disarms;
 //                     kHold     pad lost for lost_abort_s, or no pad within
 //                               search_timeout_s: the autopilot's hold mode.
-//                   A pad lost for lost_pause_s stops the descent where it is.
+//                   A pad lost for lost_pause_s, or for 2.5 of its own
+//                   measurement intervals if that is longer (a slow
+//                   companion), stops the descent where it is.
 //
 // The pad position is filtered (mean of the last measurements, a jump of
 // more than jump_reject_m from the filter rejected unless it persists).
@@ -97,6 +99,7 @@ class LandingGuidance {
   bool have_pad_ = false;
   Vec3 pad_ned_m_ = Vec3::Zero();
   double last_pad_s_ = -1e9;
+  double interval_s_ = 0;  // smoothed time between measurements
   // setpoint state
   Vec3 takeover_ned_m_ = Vec3::Zero();
   Vec3 hold_ned_m_ = Vec3::Zero();

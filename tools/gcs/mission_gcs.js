@@ -10,7 +10,8 @@
 //                       [--timeout 120] [--land rtl|land] [--reply last|first|all]
 //                       [--plan FILE.plan]
 // --plan: upload a QGroundControl plan file (its mission's SimpleItems, in
-// order, as QGroundControl would) instead of the built-in square.
+// order, as QGroundControl would) instead of the built-in square; a
+// comma-separated list gives each vehicle of --vehicles its own, in order.
 // --reply: whom it answers. last (default): the address it heard last;
 // first: only the first address it ever heard (pymavlink's udpin, many
 // scripts); all: every address it has heard (QGroundControl).
@@ -28,19 +29,29 @@ const side = Number(opt('side', 20));
 const alt = Number(opt('alt', 10));
 const timeoutS = Number(opt('timeout', 120));
 const landMode = opt('land', 'rtl');
-const planFile = opt('plan', '');
-let plan = null;
-if (planFile) {
+const planFiles = opt('plan', '') ? opt('plan', '').split(',') : [];
+if (planFiles.length > 1 && planFiles.length !== vehicles.length) {
+  console.error(`mission_gcs: --plan: ${planFiles.length} plans for ${vehicles.length} vehicles`);
+  process.exit(2);
+}
+const plans = planFiles.map((file) => {
+  let plan;
   try {
-    plan = JSON.parse(require('fs').readFileSync(planFile, 'utf8'));
+    plan = JSON.parse(require('fs').readFileSync(file, 'utf8'));
   } catch (e) {
-    console.error(`mission_gcs: --plan ${planFile}: ${e.message}`);
+    console.error(`mission_gcs: --plan ${file}: ${e.message}`);
     process.exit(2);
   }
   if (plan.fileType !== 'Plan' || !plan.mission || !Array.isArray(plan.mission.items)) {
-    console.error(`mission_gcs: --plan ${planFile}: not a QGroundControl plan (fileType "Plan", mission.items)`);
+    console.error(`mission_gcs: --plan ${file}: not a QGroundControl plan (fileType "Plan", mission.items)`);
     process.exit(2);
   }
+  return { file, plan };
+});
+// the plan of vehicle sysid id (one plan for all, or one each)
+function planOf(id) {
+  if (plans.length === 0) return null;
+  return plans.length === 1 ? plans[0] : plans[vehicles.indexOf(id)];
 }
 
 const replyTo = opt('reply', 'last');
@@ -83,10 +94,11 @@ for (const id of vehicles) {
 }
 
 function planMission(v) {
+  const { file, plan } = planOf(v.id);
   const items = [];
   for (const [k, it] of plan.mission.items.entries()) {
     if (it.type !== 'SimpleItem' || !Array.isArray(it.params) || it.params.length !== 7) {
-      console.error(`mission_gcs: --plan ${planFile}: mission item ${k}: expected a SimpleItem with 7 params`);
+      console.error(`mission_gcs: --plan ${file}: mission item ${k}: expected a SimpleItem with 7 params`);
       process.exit(2);
     }
     const m = new common.MissionItemInt();
@@ -102,7 +114,7 @@ function planMission(v) {
 }
 
 function buildMission(v) {
-  if (plan) return planMission(v);
+  if (planOf(v.id)) return planMission(v);
   const h = v.home;
   const pts = [[side, 0], [side, side], [0, side], [0, 0]];
   const items = [];

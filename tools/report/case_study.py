@@ -4,7 +4,8 @@
   truth_<vehicle>.csv   the framework core's truth track (hilsim run --timing-log DIR)
   companion.csv         hilsim-companion --log: one row per processed frame
 
-Prints the landing error north/east (cm) from the pad centre, the descent
+Prints the landing error north/east (cm) from the pad centre where the
+vehicle touched down (and where it came to rest), the descent
 time from the approach height to touchdown, the detection rate during the
 descent, L_image (render to companion) and the companion's processing time;
 writes result.json and the figures (PNG): fig15_landing_error.png (N/E error
@@ -80,14 +81,17 @@ def main():
     else:
         k_end = len(t) - 1  # at rest where it landed (after disarm)
         start = max((k for k in range(takeoff, touchdown) if h[k] >= a.approach_height - 0.5), default=takeoff)
+        # judged where it touched down: after that the autopilot no longer
+        # steers, and the slide on the ground is the contact model's
+        err_n, err_e = n[touchdown] - pad_n, e[touchdown] - pad_e
+        err = math.hypot(err_n, err_e)
+        descent_s = t[touchdown] - t[start]
         an, ae = (float(x) for x in a.approach.split(","))
         arrive = next((k for k in range(takeoff, touchdown)
                        if math.hypot(n[k] - pad_n - an, e[k] - pad_e - ae) < 0.5), start)
-        err_n, err_e = n[k_end] - pad_n, e[k_end] - pad_e
-        err = math.hypot(err_n, err_e)
-        descent_s = t[touchdown] - t[start]
         result.update(landed=True, error_north_cm=round(100 * err_n, 1), error_east_cm=round(100 * err_e, 1),
-                      error_cm=round(100 * err, 1), touchdown_error_cm=round(100 * math.hypot(n[touchdown] - pad_n, e[touchdown] - pad_e), 1),
+                      error_cm=round(100 * err, 1),
+                      at_rest_error_cm=round(100 * math.hypot(n[k_end] - pad_n, e[k_end] - pad_e), 1),
                       descent_s=round(descent_s, 2), descent_start_s=round(t[start], 2), touchdown_s=round(t[touchdown], 2),
                       from_approach_point_s=round(t[touchdown] - t[arrive], 2), approach_point_s=round(t[arrive], 2))
         ok = err * 100 <= a.max_error_cm and descent_s <= a.max_descent_s
@@ -185,11 +189,10 @@ def main():
 
     print("== case study result (paper §6: about 5 cm N, 7 cm E in about 25 s) ==")
     if result.get("landed"):
-        print(f"landing error: {result['error_north_cm']:+.1f} cm N, {result['error_east_cm']:+.1f} cm E "
-              f"({result['error_cm']:.1f} cm; target <= {a.max_error_cm:g} cm)")
+        print(f"landing error at touchdown: {result['error_north_cm']:+.1f} cm N, {result['error_east_cm']:+.1f} cm E "
+              f"({result['error_cm']:.1f} cm; target <= {a.max_error_cm:g} cm); at rest {result['at_rest_error_cm']:.1f} cm")
         print(f"descent: {result['descent_s']:.1f} s from {a.approach_height:g} m to touchdown "
-              f"(target <= {a.max_descent_s:g} s); {result['from_approach_point_s']:.1f} s from the approach point"
-              f" (touchdown {result['touchdown_error_cm']:.1f} cm from the centre)")
+              f"(target <= {a.max_descent_s:g} s); {result['from_approach_point_s']:.1f} s from the approach point")
     else:
         print("the vehicle did not land")
     if comp:

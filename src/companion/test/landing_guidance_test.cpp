@@ -24,6 +24,7 @@ struct Loop {
   int offboard_requests = 0, land_requests = 0, hold_requests = 0;
   double pause_check_z = NAN;
   std::mt19937 rng{3};
+  int frame_every = 2;  // guidance ticks (20 Hz) per camera measurement
 
   explicit Loop(GuidanceMethod m = GuidanceMethod::kOffboard) : config(make(m)), guidance(config) {}
   static GuidanceConfig make(GuidanceMethod m) {
@@ -37,7 +38,8 @@ struct Loop {
     for (const double end = t + seconds; t < end; t += 0.05) {
       const double height = pad.z() - p.z();
       const bool in_view = camera_on && (p - pad).head<2>().norm() < 0.6 * height;
-      if (in_view && std::lround(t * 20) % 2 == 0) guidance.on_pad(t, pad + Vec3(noise(rng), noise(rng), noise(rng)));
+      if (in_view && std::lround(t * 20) % frame_every == 0)
+        guidance.on_pad(t, pad + Vec3(noise(rng), noise(rng), noise(rng)));
       LandingGuidance::Vehicle veh;
       veh.t_s = t;
       veh.p_ned_m = p;
@@ -77,6 +79,16 @@ TEST(LandingGuidance, TakesOverAtTheApproachPointAndLandsOnThePad) {
   EXPECT_EQ(loop.land_requests, 1);
   EXPECT_EQ(loop.hold_requests, 0);
   EXPECT_LT((loop.p - loop.pad).head<2>().norm(), 0.1);
+}
+
+TEST(LandingGuidance, ASlowCompanionStillDescendsOnlySlower) {
+  Loop fast, slow;
+  slow.frame_every = 20;  // one measurement a second
+  fast.run(120);
+  slow.run(120);
+  EXPECT_EQ(slow.guidance.phase(), LandingGuidance::Phase::kDone);
+  EXPECT_LT((slow.p - slow.pad).head<2>().norm(), 0.1);
+  EXPECT_EQ(fast.guidance.phase(), LandingGuidance::Phase::kDone);
 }
 
 TEST(LandingGuidance, SearchesWhenThePadIsOutOfViewAndFindsIt) {
