@@ -63,6 +63,12 @@ TEST(PadDetector, FindsThePadCentreFromOneToTwentyMetres) {
   for (double h : {1.5, 3.0, 6.0, 12.0, 20.0}) expect_pad_at_its_projection(Vec3(0.2, -0.3, -h - 0.1), {}, true, 1.5);
 }
 
+TEST(PadDetector, CentreWithinOnePixelAtTenMetres) {
+  // the figure: a known pad pose, 10 m, the centre within 1 px
+  for (const Vec3& p : {Vec3(0, 0, -10.1), Vec3(0.7, -1.1, -10.1), Vec3(-2.5, 1.5, -10.1)})
+    expect_pad_at_its_projection(p, {0, 0, 0.4}, true, 1.0);
+}
+
 TEST(PadDetector, FindsItOffCentreAndWithAFixedCameraOnATiltedVehicle) {
   // the case study's start: 2 m N, 6 m E of the pad... here 2 m S, 3 m W, 12 m up
   expect_pad_at_its_projection(Vec3(-2, -3, -12), {0, 0, 0.7}, true, 1.5);
