@@ -48,11 +48,15 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
            COMMAND ${demo} --approach -4,-3,10 --wind 3.0,-2.0 --seed 17 --max-error-cm 8 --out ${cs_out}/cs-offset-wind)
   # someone walks back and forth across the pad during the landing (the pad partly hidden)
   add_test(NAME case_study.walker_crosses_the_pad COMMAND ${demo} --crossing --out ${cs_out}/cs-crossing)
+  # the same landing at dusk (a low, warm sun) and in fog (every preset is in the detector's tests)
+  add_test(NAME case_study.vision_landing_at_dusk COMMAND ${demo} --lighting dusk --out ${cs_out}/cs-dusk)
+  add_test(NAME case_study.vision_landing_in_fog COMMAND ${demo} --lighting fog --out ${cs_out}/cs-fog)
   # three vehicles on three pads at once, three companions, one ground station
   add_test(NAME case_study.three_vehicles_three_pads
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/case_study_fleet.sh --build ${PROJECT_BINARY_DIR} --out ${cs_out}/cs-fleet)
   set_tests_properties(case_study.vision_landing_landing_target case_study.vision_landing_offboard
                        case_study.offset_approach_stronger_wind case_study.walker_crosses_the_pad
+                       case_study.vision_landing_at_dusk case_study.vision_landing_in_fog
                        case_study.three_vehicles_three_pads
                        PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

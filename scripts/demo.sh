@@ -11,10 +11,12 @@
 #
 #   scripts/demo.sh [--guidance landing-target|offboard] [--cpu-cap F] [--rate-hz R] [--pair capture|latest]
 #                   [--approach N,E,H] [--seed N] [--wind N,E] [--max-error-cm C] [--max-descent-s S]
-#                   [--crossing] [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
+#                   [--crossing] [--lighting noon|morning|dusk|overcast|fog|night]
+#                   [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
 #                   [--out DIR] [--build DIR] [--no-setup]
 # --crossing: someone (a 1.7 m box, not solid) walks back and forth across
 # the pad during the landing, hiding part of it from the camera.
+# --lighting: the cameras' lighting preset (render/lighting.h).
 # --autopilot px4: an unmodified PX4 SITL instead of the reference autopilot,
 # started by hilsim (--px4, or $HILSIM_PX4_BUILD); docs/case-study.md.
 # --approach: the approach point from the pad (default 2,6,12, the paper's);
@@ -35,6 +37,7 @@ max_descent=25
 autopilot=reference
 px4_build=${HILSIM_PX4_BUILD:-}
 crossing=0
+lighting=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --guidance) guidance="$2"; shift 2 ;;
@@ -51,8 +54,9 @@ while [ $# -gt 0 ]; do
     --autopilot) autopilot="$2"; shift 2 ;;
     --px4) px4_build="$2"; shift 2 ;;
     --crossing) crossing=1; shift ;;
+    --lighting) lighting="$2"; shift 2 ;;
     --no-setup) setup=0; shift ;;
-    -h|--help) sed -n 2,24p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,26p "$0"; exit 0 ;;
     *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -87,7 +91,7 @@ plan="$out/mission.plan"
 "$python" tools/gcs/landing_plan.py "$plan" --approach="$approach" --end "$plan_end" || exit 2
 approach_h=${approach##*,}
 scenario=scenarios/vision_landing.yaml
-if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ] || [ "$crossing" = 1 ]; then
+if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ] || [ "$crossing" = 1 ] || [ -n "$lighting" ]; then
   # a copy with another seed or mean wind; PX4 serves its own MAVLink, so
   # hilsim does not route the simulator link (the world file is found in the
   # data directory)
@@ -95,7 +99,9 @@ if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ] || [ "$crossing" =
   [ "$autopilot" = px4 ] && route=false
   sed -e "${seed:+s/^  seed: .*/  seed: $seed/}" \
       -e "${wind:+s/mean_ned_m_s: \[[^]]*\]/mean_ned_m_s: [$wind, 0.0]/}" \
-      -e "s/route_mavlink: true/route_mavlink: $route/" scenarios/vision_landing.yaml > "$out/scenario.yaml"
+      -e "s/route_mavlink: true/route_mavlink: $route/" \
+      -e "${lighting:+s/^  file: landing.xml/  file: landing.xml\n  lighting: $lighting/}" \
+      scenarios/vision_landing.yaml > "$out/scenario.yaml"
   if [ "$crossing" = 1 ]; then
     # world: is the scenario's last section
     cat >> "$out/scenario.yaml" <<'YAML'

@@ -12,6 +12,7 @@
 
 #include "io_free_clock.h"
 #include "math/rotation.h"
+#include "render/lighting.h"
 
 namespace hilsim::render {
 namespace {
@@ -74,6 +75,37 @@ struct SceneRenderer::Impl {
   explicit Impl(const world::World& w) : world(w) {}
 };
 
+namespace {
+
+// a lighting preset on the renderer's own copy of the model: the first
+// directional light is the sun (a world without one keeps only the sky's
+// light), the headlight the sky's ambient light
+void apply_lighting(mjModel* m, const Lighting& l) {
+  int sun = -1;
+  for (int i = 0; i < m->nlight && sun < 0; ++i)
+    if (m->light_directional[i]) sun = i;
+  if (sun >= 0) {
+    const Vec3 d = l.sun_dir_enu.normalized();
+    for (int k = 0; k < 3; ++k) {
+      m->light_dir[3 * sun + k] = d[k];
+      m->light_diffuse[3 * sun + k] = static_cast<float>(l.sun_diffuse[k]);
+    }
+    m->light_castshadow[sun] = l.shadows ? 1 : 0;
+  }
+  for (int k = 0; k < 3; ++k) {
+    m->vis.headlight.ambient[k] = static_cast<float>(l.ambient[k]);
+    m->vis.headlight.diffuse[k] = static_cast<float>(l.headlight_diffuse[k]);
+    m->vis.rgba.fog[k] = static_cast<float>(l.fog_rgb[k]);
+  }
+  m->vis.rgba.fog[3] = 1.0f;
+  if (l.fog_end_m > 0 && m->stat.extent > 0) {
+    m->vis.map.fogstart = static_cast<float>(l.fog_start_m / m->stat.extent);
+    m->vis.map.fogend = static_cast<float>(l.fog_end_m / m->stat.extent);
+  }
+}
+
+}  // namespace
+
 SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_height)
     : impl_(std::make_unique<Impl>(world)) {
   Impl& s = *impl_;
@@ -83,6 +115,8 @@ SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_h
   s.model->vis.global.offwidth = std::max(s.model->vis.global.offwidth, max_width);
   s.model->vis.global.offheight = std::max(s.model->vis.global.offheight, max_height);
   s.model->vis.quality.offsamples = 0;
+  const std::optional<Lighting> light = lighting_preset(world.config().lighting);
+  if (light) apply_lighting(s.model, *light);
   s.data = mj_makeData(s.model);
   mj_forward(s.model, s.data);
   mjv_defaultScene(&s.scene);
@@ -91,6 +125,7 @@ SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_h
   mjr_defaultContext(&s.context);
   for (int g = 0; g < mjNGROUP; ++g) s.option.geomgroup[g] = 1;  // vehicles (group 5) too
   mjv_makeScene(s.model, &s.scene, 4000);
+  if (light && light->fog_end_m > 0) s.scene.flags[mjRND_FOG] = 1;
   mjr_makeContext(s.model, &s.context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &s.context);
   if (s.context.currentBuffer != mjFB_OFFSCREEN) throw RenderError("render: no offscreen framebuffer");

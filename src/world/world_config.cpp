@@ -148,8 +148,18 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
   WorldConfig c;
   if (!node.defined()) return c;
   if (!node.is_map()) node.fail("expected a map (file, objects, terrain, sounds, areas, vehicle_collisions)");
-  node.expect_keys({"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas"});
+  node.expect_keys({"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas", "lighting"});
   c.where = node.where();
+  if (node.has("lighting")) {
+    c.lighting = node.get_string("lighting", c.lighting);
+    bool known = false;
+    std::string names;
+    for (const char* p : kLightingPresets) {
+      known = known || c.lighting == p;
+      names += names.empty() ? p : std::string(", ") + p;
+    }
+    if (!known) node["lighting"].fail("unknown lighting preset '" + c.lighting + "' (one of: " + names + ")");
+  }
   if (node.has("address")) {
     c.address = node.get_string("address", "");
     if (c.address.find(':') == std::string::npos) node["address"].fail("expected host:port of a hilsim-world");

@@ -13,6 +13,8 @@
 //          motion: {type: path, waypoints_ned_m: [[0, 0, -0.75], [20, 0, -0.75]], speed_m_s: 3, loop: true}}
 //     sounds: [{name: siren, position_ned_m: [10, 0, -1], power_w: 0.01}]
 //     areas: [{name: pad, center_ned_m: [0, 0, -1], size_m: [4, 4, 2]}]
+//     lighting: noon                 # how cameras see it: as-is (the world file's lights) | noon |
+//                                    # morning | dusk | overcast | fog | night (render/lighting.h)
 //
 // Frames and units: positions in the scenario's local NED frame, metres;
 // sizes are full extents (box edges, cylinder height), radii are radii.
@@ -94,8 +96,12 @@ struct WorldConfig {
   std::vector<ObjectSpec> objects;
   std::vector<SoundSpec> sounds;
   std::vector<AreaSpec> areas;
+  std::string lighting = "as-is";  // a lighting preset for the cameras (render/lighting.h)
   std::string where;  // file:line of the section
 };
+
+// the lighting presets' names, for the reader's check and the renderer
+inline constexpr const char* kLightingPresets[] = {"as-is", "noon", "morning", "dusk", "overcast", "fog", "night"};
 
 const char* object_shape_name(ObjectSpec::Shape shape);
 

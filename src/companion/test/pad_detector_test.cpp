@@ -102,6 +102,38 @@ TEST(PadDetector, CloseToThePadItTracksTheInnerRingsWithAnExpectedSize) {
   }
 }
 
+TEST(PadDetector, FindsThePadUnderEveryLightingPreset) {
+  // each preset in its own world (the renderer takes the lighting from it),
+  // in the GL context the other tests made current
+  field();
+  for (const char* preset : world::kLightingPresets) {
+    world::WorldConfig c;
+    c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
+    c.lighting = preset;
+    world::VehicleEntry e;
+    e.name = "uav";
+    e.shape = sim::load_collision_shape("x500");
+    world::World w(c, std::vector<world::VehicleEntry>{e});
+    render::SceneRenderer r(w, 640, 480);
+    render::CameraConfig cam = render::with_fov(render::CameraConfig{}, 60.0);
+    cam.stabilized = true;
+    PadDetector d;
+    for (const Vec3& p : {Vec3(-2, -6, -12.1), Vec3(0.3, -0.2, -3.1)}) {
+      sim::RigidBodyState x;
+      x.p_ned_m = p;
+      x.q_ned_body = quat_from_euler({0, 0, 0.5});
+      render::Frame f;
+      r.render(cam, 0, 0, 0, x, f);
+      const auto want =
+          render::project(cam, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(0, 0, -0.002));
+      const PadDetection got = d.detect(f.rgb.data(), f.width, f.height, f.width * 3);
+      ASSERT_TRUE(got.found) << preset << " from " << p.transpose();
+      EXPECT_NEAR(got.u, want->x(), 1.5) << preset << " from " << p.transpose();
+      EXPECT_NEAR(got.v, want->y(), 1.5) << preset << " from " << p.transpose();
+    }
+  }
+}
+
 TEST(PadDetector, TheDistractorsAreNotAPad) {
   PadDetector d;
   // over the black disc (7 m W, 5 m N) and the white mat (6 m S, 6 m E), the pad out of view

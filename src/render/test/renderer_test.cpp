@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <string>
 
 #include "math/rotation.h"
 
@@ -121,6 +123,43 @@ TEST(Renderer, TheSameStateGivesTheSameFrameBitForBit) {
   }
   EXPECT_GT(dark, 100);
   EXPECT_GT(bright, 100);
+}
+
+// the lighting presets change what the camera sees: darker at night and at
+// dusk, no sun shadow under an overcast sky, distant things fade in fog
+double mean_grey(const Frame& f) {
+  double sum = 0;
+  for (std::uint8_t c : f.rgb) sum += c;
+  return sum / static_cast<double>(f.rgb.size());
+}
+
+Frame landing_view(const std::string& lighting, double height_m) {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
+  c.lighting = lighting;
+  Scene s(c, Vec3(-2, -3, -height_m));
+  CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+  cam.stabilized = true;
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(-2, -3, -height_m);
+  Frame f;
+  s.renderer->render(cam, 0, 0, 0, x, f);
+  return f;
+}
+
+TEST(Renderer, LightingPresetsChangeTheImage) {
+  const double noon = mean_grey(landing_view("noon", 12));
+  const double dusk = mean_grey(landing_view("dusk", 12));
+  const double night = mean_grey(landing_view("night", 12));
+  EXPECT_LT(dusk, 0.9 * noon);
+  EXPECT_LT(night, 0.3 * noon);
+  // fog: from 60 m up the ground is mostly fog colour (0.75 grey = 191)
+  const double fog_far = mean_grey(landing_view("fog", 60));
+  const double noon_far = mean_grey(landing_view("noon", 60));
+  EXPECT_GT(fog_far, 170.0);
+  EXPECT_GT(std::abs(fog_far - noon_far), 20.0);
+  std::printf("mean grey at 12 m: noon %.1f, dusk %.1f, night %.1f; at 60 m: noon %.1f, fog %.1f\n", noon, dusk, night,
+              noon_far, fog_far);
 }
 
 }  // namespace

@@ -120,8 +120,14 @@ TEST(Scenario, WorldSectionIsReadAndItsErrorsNameThePlace) {
   EXPECT_EQ(sc.world.objects[0].tag, "mine");
   EXPECT_EQ(sc.world.objects[1].motion.type, world::ObjectMotion::Type::kPath);
   EXPECT_FALSE(parse_scenario("vehicles:\n  - {name: a}\n", "w.yaml").has_world);
+  EXPECT_EQ(sc.world.lighting, "as-is");
+  EXPECT_EQ(parse_scenario("vehicles:\n  - {name: a}\nworld: {lighting: dusk}\n", "w.yaml").world.lighting, "dusk");
 
-  std::string e = error_of("vehicles:\n  - {name: a}\nworld: {file: no_such_world.xml}\n");
+  std::string e = error_of("vehicles:\n  - {name: a}\nworld: {lighting: sunny}\n");
+  EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown lighting preset 'sunny' (one of: as-is, noon, morning"), std::string::npos) << e;
+
+  e = error_of("vehicles:\n  - {name: a}\nworld: {file: no_such_world.xml}\n");
   EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("world file 'no_such_world.xml' not found"), std::string::npos) << e;
 
