@@ -78,4 +78,13 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim)
   set_tests_properties(px4.iris_mission_first_sender_gcs px4.x500_mission_first_sender_gcs px4.x500_mission_in_obstacles_world
                        px4.fleet_of_three_launched_by_hilsim PROPERTIES
     LABELS px4 TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp14550)
+  # the case study with PX4's own precision landing, and with the companion flying offboard
+  if(TARGET hilsim-companion)
+    add_test(NAME px4.case_study_vision_landing
+             COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_case_study_test.sh ${PROJECT_BINARY_DIR})
+    add_test(NAME px4.case_study_vision_landing_offboard
+             COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_case_study_test.sh ${PROJECT_BINARY_DIR} --guidance offboard)
+    set_tests_properties(px4.case_study_vision_landing px4.case_study_vision_landing_offboard PROPERTIES
+      LABELS "px4;case_study" TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  endif()
 endif()

@@ -22,6 +22,7 @@ environment:
 vehicles:
   - name: x500_0
     model: x500
+    companion: none   # the companion talks to the autopilot's own onboard link (UDP 14540+i), as with PX4
     pose: {north_m: -2.0, east_m: -6.0}
     link: {kind: px4-sitl, timeout_s: 2.0, route_mavlink: true}
     sensors:

@@ -16,6 +16,7 @@ environment:
 vehicles:
   - name: x500_0
     model: x500
+    companion: none   # the companion talks to the autopilot's own onboard link (UDP 14540+i), as with PX4
     pose: {north_m: -2.0, east_m: -6.0}
     link: {kind: px4-sitl, port: 4560, timeout_s: 2.0, route_mavlink: true}
     cameras:
@@ -23,6 +24,7 @@ vehicles:
          gimbal: {mode: stabilized, pitch_deg: -90}}
   - name: x500_1
     model: x500
+    companion: none   # the companion talks to the autopilot's own onboard link (UDP 14540+i), as with PX4
     pose: {north_m: -2.0, east_m: 24.0}
     link: {kind: px4-sitl, port: 4561, timeout_s: 2.0, route_mavlink: true}
     cameras:
@@ -30,6 +32,7 @@ vehicles:
          gimbal: {mode: stabilized, pitch_deg: -90}}
   - name: x500_2
     model: x500
+    companion: none   # the companion talks to the autopilot's own onboard link (UDP 14540+i), as with PX4
     pose: {north_m: -2.0, east_m: 54.0}
     link: {kind: px4-sitl, port: 4562, timeout_s: 2.0, route_mavlink: true}
     cameras:
