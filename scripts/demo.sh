@@ -11,12 +11,13 @@
 #
 #   scripts/demo.sh [--guidance landing-target|offboard] [--cpu-cap F] [--rate-hz R] [--pair capture|latest]
 #                   [--approach N,E,H] [--seed N] [--wind N,E] [--max-error-cm C] [--max-descent-s S]
-#                   [--crossing] [--lighting noon|morning|dusk|overcast|fog|night]
+#                   [--crossing] [--lighting noon|morning|dusk|overcast|fog|night] [--noise STD]
 #                   [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
 #                   [--out DIR] [--build DIR] [--no-setup]
 # --crossing: someone (a 1.7 m box, not solid) walks back and forth across
 # the pad during the landing, hiding part of it from the camera.
-# --lighting: the cameras' lighting preset (render/lighting.h).
+# --lighting: the cameras' lighting preset (render/lighting.h); --noise: the
+# camera's sensor noise in grey levels (1 sigma).
 # --autopilot px4: an unmodified PX4 SITL instead of the reference autopilot,
 # started by hilsim (--px4, or $HILSIM_PX4_BUILD); docs/case-study.md.
 # --approach: the approach point from the pad (default 2,6,12, the paper's);
@@ -38,6 +39,7 @@ autopilot=reference
 px4_build=${HILSIM_PX4_BUILD:-}
 crossing=0
 lighting=""
+noise=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --guidance) guidance="$2"; shift 2 ;;
@@ -55,8 +57,9 @@ while [ $# -gt 0 ]; do
     --px4) px4_build="$2"; shift 2 ;;
     --crossing) crossing=1; shift ;;
     --lighting) lighting="$2"; shift 2 ;;
+    --noise) noise="$2"; shift 2 ;;
     --no-setup) setup=0; shift ;;
-    -h|--help) sed -n 2,26p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,27p "$0"; exit 0 ;;
     *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -91,16 +94,20 @@ plan="$out/mission.plan"
 "$python" tools/gcs/landing_plan.py "$plan" --approach="$approach" --end "$plan_end" || exit 2
 approach_h=${approach##*,}
 scenario=scenarios/vision_landing.yaml
-if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ] || [ "$crossing" = 1 ] || [ -n "$lighting" ]; then
+if [ -n "$seed" ] || [ -n "$wind" ] || [ "$autopilot" = px4 ] || [ "$crossing" = 1 ] || [ -n "$lighting" ] || [ -n "$noise" ]; then
   # a copy with another seed or mean wind; PX4 serves its own MAVLink, so
   # hilsim does not route the simulator link (the world file is found in the
   # data directory)
   route=true
   [ "$autopilot" = px4 ] && route=false
+  noise_sed=""
+  [ -n "$noise" ] && noise_sed="s/pitch_deg: -90}}/pitch_deg: -90}, noise_std: $noise}/"
+
   sed -e "${seed:+s/^  seed: .*/  seed: $seed/}" \
       -e "${wind:+s/mean_ned_m_s: \[[^]]*\]/mean_ned_m_s: [$wind, 0.0]/}" \
       -e "s/route_mavlink: true/route_mavlink: $route/" \
       -e "${lighting:+s/^  file: landing.xml/  file: landing.xml\n  lighting: $lighting/}" \
+      -e "$noise_sed" \
       scenarios/vision_landing.yaml > "$out/scenario.yaml"
   if [ "$crossing" = 1 ]; then
     # world: is the scenario's last section
@@ -146,6 +153,11 @@ shown_a=0
 shown_c=0
 while kill -0 "$gcs" 2>/dev/null; do
   sleep 2
+  if ! kill -0 "$core" 2>/dev/null; then
+    echo "demo: the hilsim core stopped: $(tail -1 "$out/core.log")"
+    kill -TERM "$gcs" 2>/dev/null
+    break
+  fi
   n=$(wc -l < "$out/autopilot.log")
   [ "$n" -gt "$shown_a" ] && sed -n "$((shown_a + 1)),${n}p" "$out/autopilot.log" |
     grep -aiE "armed|mode |landed state|mission|precision|takeoff|target|land" | sed 's/^/  /'

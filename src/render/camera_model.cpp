@@ -1,6 +1,9 @@
 #include "render/camera_model.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "math/random.h"
 
 #include "world/world_config.h"
 
@@ -33,8 +36,26 @@ CameraConfig with_fov(CameraConfig c, double vertical_fov_deg) {
 }
 
 CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
-  n.expect_keys({"name", "width", "height", "fov_deg", "fx", "fy", "cx", "cy", "rate_hz", "position_frd_m", "rpy_deg",
-                 "gimbal", "depth", "near_m", "far_m", "shm", "udp", "video", "video_bitrate_kbps"});
+  n.expect_keys({"name",
+                 "width",
+                 "height",
+                 "fov_deg",
+                 "fx",
+                 "fy",
+                 "cx",
+                 "cy",
+                 "rate_hz",
+                 "position_frd_m",
+                 "rpy_deg",
+                 "gimbal",
+                 "depth",
+                 "near_m",
+                 "far_m",
+                 "shm",
+                 "udp",
+                 "video",
+                 "video_bitrate_kbps",
+                 "noise_std"});
   CameraConfig c;
   c.name = n.get_string("name", c.name);
   c.width = static_cast<int>(n.get_int("width", c.width, 16, 4096));
@@ -64,6 +85,7 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   c.depth = depth == "none" ? DepthFormat::kNone : depth == "float32" ? DepthFormat::kFloat32 : DepthFormat::kUint16Mm;
   c.near_m = n.get_double("near_m", c.near_m, 1e-4, 100.0);
   c.far_m = n.get_double("far_m", c.far_m, c.near_m * 2, 1e6);
+  c.noise_std = n.get_double("noise_std", c.noise_std, 0.0, 100.0);
   c.shm = n.get_bool("shm", true);
   c.udp = n.get_string("udp", "");
   if (!c.udp.empty() && c.udp.rfind(':') == std::string::npos) n["udp"].fail("expected host:port");
@@ -85,6 +107,29 @@ std::vector<CameraConfig> read_cameras(const ConfigNode& list, double sim_rate_h
       if (out[j].name == out.back().name) list[i]["name"].fail("duplicate camera name '" + out.back().name + "'");
   }
   return out;
+}
+
+void add_pixel_noise(std::uint8_t* data, std::size_t n, double std_grey, std::uint64_t seed) {
+  if (!(std_grey > 0) || n == 0) return;
+  // 64 Ki standard normal deviates in 1/256 units, made once
+  constexpr std::size_t kTable = 1u << 16;
+  static const std::vector<std::int16_t> table = [] {
+    std::vector<std::int16_t> t(kTable);
+    Rng rng(0x5eed);
+    for (auto& v : t) v = static_cast<std::int16_t>(std::lround(std::clamp(rng.gaussian(), -8.0, 8.0) * 256.0));
+    return t;
+  }();
+  const std::int32_t scale = static_cast<std::int32_t>(std::lround(std_grey * 256.0));
+  Rng rng(seed);
+  // a new random offset into the table for every block of 1 KiB
+  for (std::size_t start = 0; start < n; start += 1024) {
+    std::size_t k = static_cast<std::size_t>(rng.next_u64() & (kTable - 1));
+    const std::size_t end = std::min(n, start + 1024);
+    for (std::size_t i = start; i < end; ++i, k = (k + 1) & (kTable - 1)) {
+      const std::int32_t v = data[i] + ((table[k] * scale + (1 << 15)) >> 16);
+      data[i] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+    }
+  }
 }
 
 Mat3 camera_rotation_ned(const CameraConfig& c, const Quat& q_ned_body) {

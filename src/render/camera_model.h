@@ -15,6 +15,7 @@
 //      rate_hz: 15 (any, up to the sim rate), position_frd_m: [0, 0, 0.1], rpy_deg: [0, -90, 0],
 //      gimbal: {mode: fixed | stabilized, pitch_deg: -90, roll_deg: 0, yaw_deg: 0 (relative to the heading)},
 //      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300,
+//      noise_std: 0 (grey levels of Gaussian pixel noise, per channel),
 //      shm: true, udp: 127.0.0.1:5700, video: 127.0.0.1:5600, video_bitrate_kbps: 2000}
 //
 // Thread safety: plain values and pure functions.
@@ -42,6 +43,7 @@ struct CameraConfig {
   Vec3 gimbal_rpy_deg = Vec3(0, -90, 0);
   DepthFormat depth = DepthFormat::kNone;
   double near_m = 0.05, far_m = 300.0;
+  double noise_std = 0.0;  // sensor noise, grey levels (1 sigma) per channel; 0: none
   // delivery (runtime/camera_service.h): the shared-memory ring
   // /hilsim-VEHICLE-NAME (and -depth), and/or chunked UDP frames to host:port
   bool shm = true;
@@ -61,6 +63,12 @@ bool camera_due(double rate_hz, double sim_rate_hz, std::uint64_t step);
 // throws ConfigError naming file, line and key
 CameraConfig read_camera_config(const ConfigNode& node, double sim_rate_hz);
 std::vector<CameraConfig> read_cameras(const ConfigNode& list, double sim_rate_hz);
+
+// Gaussian sensor noise of `std_grey` levels on every byte of an 8-bit image,
+// clamped to 0..255, the same for the same seed (a lockstep run stays bit
+// for bit the same): samples from a fixed table of normal deviates, read
+// from seed-dependent offsets, so it costs an add per byte
+void add_pixel_noise(std::uint8_t* data, std::size_t n, double std_grey, std::uint64_t seed);
 
 // camera attitude in NED for a vehicle attitude (mount or gimbal)
 Mat3 camera_rotation_ned(const CameraConfig& c, const Quat& q_ned_body);

@@ -182,6 +182,9 @@ void SceneRenderer::render(const CameraConfig& c, std::uint16_t camera_index, st
   }
   mj_kinematics(m, s.data);
   mjv_updateScene(m, s.data, &s.option, nullptr, &s.camera, mjCAT_ALL, &s.scene);
+  // this renderer's own offscreen buffer: another renderer in the same GL
+  // context may have bound (or freed) its own since the last frame
+  mjr_setBuffer(mjFB_OFFSCREEN, &s.context);
 
   // the camera: pose from the vehicle and mount/gimbal, frustum from the intrinsics
   const Vec3 cam_p = camera_position_ned(c, x.p_ned_m, x.q_ned_body);
@@ -216,6 +219,9 @@ void SceneRenderer::render(const CameraConfig& c, std::uint16_t camera_index, st
   for (int y = 0; y < c.height; ++y)
     std::memcpy(out.rgb.data() + static_cast<std::size_t>(y) * row,
                 s.rgb_up.data() + static_cast<std::size_t>(c.height - 1 - y) * row, row);
+  // sensor noise, seeded by the camera and the frame's sim time: the same state gives the same frame
+  add_pixel_noise(out.rgb.data(), out.rgb.size(), c.noise_std,
+                  static_cast<std::uint64_t>(t_ns) * 1000003u + camera_index * 7919u + vehicle);
   out.depth_m.resize(depth ? px : 0);
   if (depth) {
     // window depth z -> metres along the optical axis: n / (1 - z (1 - n / f))

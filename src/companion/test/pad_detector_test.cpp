@@ -134,6 +134,21 @@ TEST(PadDetector, FindsThePadUnderEveryLightingPreset) {
   }
 }
 
+TEST(PadDetector, FindsThePadInANoisyImage) {
+  // sensor noise of 8 grey levels (render/camera_model.h), from 12 m and 3 m
+  for (const Vec3& p : {Vec3(-2, -6, -12.1), Vec3(0.3, -0.2, -3.1)}) {
+    render::Frame f = field().view(p, {});
+    render::CameraConfig cam = render::with_fov(render::CameraConfig{}, 60.0);
+    const auto want = render::project(cam, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(0, 0, -0.002));
+    render::add_pixel_noise(f.rgb.data(), f.rgb.size(), 8.0, 5);
+    PadDetector d;
+    const PadDetection got = d.detect(f.rgb.data(), f.width, f.height, f.width * 3);
+    ASSERT_TRUE(got.found) << "from " << p.transpose();
+    EXPECT_NEAR(got.u, want->x(), 1.5) << "from " << p.transpose();
+    EXPECT_NEAR(got.v, want->y(), 1.5) << "from " << p.transpose();
+  }
+}
+
 TEST(PadDetector, TheDistractorsAreNotAPad) {
   PadDetector d;
   // over the black disc (7 m W, 5 m N) and the white mat (6 m S, 6 m E), the pad out of view

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "math/rotation.h"
 
 namespace hilsim::render {
@@ -54,6 +57,34 @@ TEST(CameraModel, ConfigReadsIntrinsicsAndRejectsBadOnes) {
   EXPECT_THROW(read_camera_config(ConfigNode::load_string("{fx: 300, fy: 310}", "c.yaml"), 250), ConfigError);
   EXPECT_THROW(read_camera_config(ConfigNode::load_string("{rate_hz: 700}", "c.yaml"), 250), ConfigError);
   EXPECT_THROW(read_cameras(ConfigNode::load_string("[{name: a}, {name: a}]", "c.yaml"), 250), ConfigError);
+  EXPECT_EQ(read_camera_config(ConfigNode::load_string("{noise_std: 4}", "c.yaml"), 250).noise_std, 4.0);
+  EXPECT_THROW(read_camera_config(ConfigNode::load_string("{noise_std: -1}", "c.yaml"), 250), ConfigError);
+}
+
+TEST(CameraModel, PixelNoiseHasItsStandardDeviationAndRepeatsForTheSameSeed) {
+  std::vector<std::uint8_t> a(640 * 480 * 3, 128), b = a, c = a;
+  add_pixel_noise(a.data(), a.size(), 6.0, 42);
+  add_pixel_noise(b.data(), b.size(), 6.0, 42);
+  add_pixel_noise(c.data(), c.size(), 6.0, 43);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  double sum = 0, sq = 0;
+  for (std::uint8_t v : a) {
+    sum += v;
+    sq += (v - 128.0) * (v - 128.0);
+  }
+  const double n = static_cast<double>(a.size());
+  EXPECT_NEAR(sum / n, 128.0, 0.1);
+  EXPECT_NEAR(std::sqrt(sq / n), 6.0, 0.15);  // rounding to whole levels adds 1/12 of a level^2
+  // clamped at the ends, never wrapped
+  std::vector<std::uint8_t> dark(4096, 2), none(4096, 77);
+  add_pixel_noise(dark.data(), dark.size(), 20.0, 1);
+  int zeros = 0;
+  for (std::uint8_t v : dark) zeros += v == 0 ? 1 : 0;
+  EXPECT_GT(zeros, 1500);  // about half the deviates are below -2
+  for (std::uint8_t v : dark) EXPECT_LT(v, 120);
+  add_pixel_noise(none.data(), none.size(), 0.0, 1);
+  EXPECT_EQ(none, std::vector<std::uint8_t>(4096, 77));
 }
 
 TEST(CameraModel, FifteenHertzAtTwoHundredFiftyTakesFifteenFramesASecondAtTheStepsAfterEachTick) {

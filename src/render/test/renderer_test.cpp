@@ -125,6 +125,31 @@ TEST(Renderer, TheSameStateGivesTheSameFrameBitForBit) {
   EXPECT_GT(bright, 100);
 }
 
+TEST(Renderer, SensorNoiseIsPartOfTheFrameAndRepeatsForTheSameState) {
+  world::WorldConfig c;
+  c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
+  Scene s(c, Vec3(-2, -6, -12));
+  CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+  cam.stabilized = true;
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(-2, -6, -12);
+  Frame clean, a, b, later;
+  s.renderer->render(cam, 0, 0, s_to_ns(3.0), x, clean);
+  cam.noise_std = 5.0;
+  s.renderer->render(cam, 0, 0, s_to_ns(3.0), x, a);
+  s.renderer->render(cam, 0, 0, s_to_ns(3.0), x, b);
+  s.renderer->render(cam, 0, 0, s_to_ns(3.1), x, later);
+  EXPECT_EQ(a.rgb, b.rgb);  // lockstep determinism holds with noise
+  EXPECT_NE(a.rgb, clean.rgb);
+  EXPECT_NE(a.rgb, later.rgb);  // each frame its own noise
+  double sq = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+    const double d = static_cast<double>(a.rgb[i]) - clean.rgb[i];
+    sq += d * d;
+  }
+  EXPECT_NEAR(std::sqrt(sq / static_cast<double>(a.rgb.size())), 5.0, 0.5);  // less where clamped
+}
+
 // the lighting presets change what the camera sees: darker at night and at
 // dusk, no sun shadow under an overcast sky, distant things fade in fog
 double mean_grey(const Frame& f) {
