@@ -144,7 +144,7 @@ class Companion {
     });
     reactor_.run();
     summary();
-    return exit_code_;
+    return 0;
   }
 
  private:
@@ -342,7 +342,6 @@ class Companion {
   int snapshot_k_ = 0;
   double next_snapshot_height_ = 1e9;
   TimeNs last_mode_request_ns_ = 0;
-  int exit_code_ = 0;
   static constexpr double kTrackingDepthM = 5.0;
   bool have_fix_ = false;
   double last_fix_s_ = 0;

@@ -85,7 +85,6 @@ LandingGuidance::Output LandingGuidance::update(const Vehicle& v) {
     case Phase::kWait:
       if (v.armed && v.in_air && v.at_last_item && v.v_ned_m_s.norm() < config_.settle_speed_m_s) {
         takeover_ned_m_ = v.p_ned_m;
-        hold_ned_m_ = v.p_ned_m;
         z_sp_ned_m_ = v.p_ned_m.z();
         yaw_sp_rad_ = v.yaw_rad;
         enter(fresh ? Phase::kAlign : Phase::kSearch, t, out,
@@ -94,7 +93,6 @@ LandingGuidance::Output LandingGuidance::update(const Vehicle& v) {
       break;
     case Phase::kSearch:
       if (fresh) {
-        hold_ned_m_ = v.p_ned_m;
         enter(Phase::kAlign, t, out, "pad found: aligning");
       } else if (t - phase_since_s_ > config_.search_timeout_s) {
         enter(Phase::kHold, t, out, "no pad found: holding");

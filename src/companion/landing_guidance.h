@@ -102,7 +102,6 @@ class LandingGuidance {
   double interval_s_ = 0;  // smoothed time between measurements
   // setpoint state
   Vec3 takeover_ned_m_ = Vec3::Zero();
-  Vec3 hold_ned_m_ = Vec3::Zero();
   double z_sp_ned_m_ = 0;
   double yaw_sp_rad_ = 0;
   double last_update_s_ = 0;

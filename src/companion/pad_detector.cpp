@@ -96,9 +96,9 @@ PadDetection PadDetector::detect_in_binary(int width, int height, double expecte
   std::sort(s.ellipses.begin(), s.ellipses.end(),
             [](const Ellipse& x, const Ellipse& y) { return x.size() > y.size(); });
   PadDetection best;
+  const bool tracking = expected_radius_px > 0;
   for (std::size_t i = 0; i < s.ellipses.size(); ++i) {
     const Ellipse& outer = s.ellipses[i];
-    const bool tracking = expected_radius_px > 0;
     // `outer` is edge k: the rim, or an inner edge when the rim is cut off
     // (down to the 0.6 edge; with an expected size, down to the centre disc)
     for (int k = 4; k >= (tracking ? 0 : 2); --k) {

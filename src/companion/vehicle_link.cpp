@@ -140,7 +140,7 @@ mavlink::Frame VehicleLink::heartbeat() {
   m.type = kMavTypeOnboardController;
   m.autopilot = mavlink::MAV_AUTOPILOT_INVALID;
   m.system_status = mavlink::MAV_STATE_ACTIVE;
-  return mavlink::pack(m, telemetry_.sysid == 0 ? 1 : telemetry_.sysid, compid_, seq_++);
+  return mavlink::pack(m, own_sysid(), compid_, seq_++);
 }
 
 mavlink::Frame VehicleLink::landing_target(std::uint64_t t_us, const Vec3& target_ned_m, double distance_m,
@@ -156,7 +156,7 @@ mavlink::Frame VehicleLink::landing_target(std::uint64_t t_us, const Vec3& targe
   m.q = {1, 0, 0, 0};
   m.type = mavlink::LANDING_TARGET_TYPE_VISION_FIDUCIAL;
   m.position_valid = 1;
-  return mavlink::pack(m, telemetry_.sysid == 0 ? 1 : telemetry_.sysid, compid_, seq_++);
+  return mavlink::pack(m, own_sysid(), compid_, seq_++);
 }
 
 mavlink::Frame VehicleLink::position_target(std::uint64_t t_us, const Vec3& p_ned_m, double yaw_rad) {
@@ -170,7 +170,7 @@ mavlink::Frame VehicleLink::position_target(std::uint64_t t_us, const Vec3& p_ne
   m.y = static_cast<float>(p_ned_m.y());
   m.z = static_cast<float>(p_ned_m.z());
   m.yaw = static_cast<float>(yaw_rad);
-  return mavlink::pack(m, telemetry_.sysid == 0 ? 1 : telemetry_.sysid, compid_, seq_++);
+  return mavlink::pack(m, own_sysid(), compid_, seq_++);
 }
 
 mavlink::Frame VehicleLink::command(std::uint16_t cmd, const std::array<float, 7>& p) {
@@ -185,7 +185,7 @@ mavlink::Frame VehicleLink::command(std::uint16_t cmd, const std::array<float, 7
   m.param5 = p[4];
   m.param6 = p[5];
   m.param7 = p[6];
-  return mavlink::pack(m, telemetry_.sysid == 0 ? 1 : telemetry_.sysid, compid_, seq_++);
+  return mavlink::pack(m, own_sysid(), compid_, seq_++);
 }
 
 mavlink::Frame VehicleLink::set_mode_px4(std::uint32_t custom_mode) {

@@ -77,6 +77,8 @@ class VehicleLink {
   mavlink::Frame message_interval(std::uint32_t msgid, double hz);
 
  private:
+  // we speak as part of the vehicle's system (1 until it is heard)
+  std::uint8_t own_sysid() const { return telemetry_.sysid == 0 ? 1 : telemetry_.sysid; }
   static constexpr std::size_t kHistory = 128;
   struct Attitude {
     std::uint64_t t_us = 0;

@@ -72,12 +72,13 @@ def main():
         fail("the vehicle never took off")
     touchdown = next((k for k in range(takeoff, len(t)) if ground[k]), None)
     result = {"label": a.label, "truth": truth_path}
+    arrive = takeoff  # first time at the approach point (figures start there)
     ok = True
     if touchdown is None:
         result.update(landed=False)
         ok = False
         k_end = len(t) - 1
-        start = takeoff
+        start = arrive = takeoff
     else:
         k_end = len(t) - 1  # at rest where it landed (after disarm)
         start = max((k for k in range(takeoff, touchdown) if h[k] >= a.approach_height - 0.5), default=takeoff)
@@ -124,7 +125,7 @@ def main():
         plt = None
     if plt is not None:
         k1 = touchdown if touchdown is not None else len(t) - 1
-        k0 = result.get("approach_point_s") is not None and arrive or start
+        k0 = arrive
         ts = [t[k] - t[k0] for k in range(k0, k1 + 1)]
         fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
         for axis, scale, unit in ((ax, 1.0, "m"), (ax2, 100.0, "cm")):
