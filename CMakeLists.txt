@@ -64,7 +64,7 @@ endforeach()
 # libraries in layer order; a folder joins the build once it has a CMakeLists.txt
 # (HILSIM_SKIP leaves folders out, e.g. one under construction)
 set(HILSIM_SKIP "" CACHE STRING "semicolon-separated src/ folders to leave out of the build")
-foreach(lib common math geo sim mavlink io router world render camera_client runtime autopilot companion)
+foreach(lib common math geo sim mavlink io router world render camera_client runtime autopilot companion web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${lib}/CMakeLists.txt AND NOT lib IN_LIST HILSIM_SKIP)
     add_subdirectory(src/${lib})
   endif()

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "runtime/core.h"
 #include "runtime/run_command.h"
 #include "runtime/scenario.h"
+#include "web/web_server.h"
 
 namespace {
 
@@ -81,12 +84,23 @@ int cmd_report(int argc, char** argv) {
 
 }  // namespace
 
+// `hilsim run --web`: the live view beside the running core
+std::function<void()> start_web(hilsim::runtime::FrameworkCore& core, const hilsim::runtime::RunCommand& cmd) {
+  if (cmd.web.empty()) return {};
+  hilsim::web::WebOptions o = hilsim::web::parse_web_address(cmd.web);
+  o.readonly = cmd.web_readonly;
+  auto server = std::make_shared<hilsim::web::WebServer>(core, o);
+  server->start();
+  std::fprintf(stderr, "hilsim: live view at %s%s\n", server->url().c_str(), o.readonly ? " (read-only)" : "");
+  return [server] { server->stop(); };
+}
+
 int main(int argc, char** argv) {
   if (argc < 2) return usage(stderr);
   const std::string cmd = argv[1];
   if (cmd == "-h" || cmd == "--help" || cmd == "help") return usage(stdout);
   if (cmd == "validate") return cmd_validate(argc - 2, argv + 2);
-  if (cmd == "run") return hilsim::runtime::run_main(argc - 2, argv + 2);
+  if (cmd == "run") return hilsim::runtime::run_main(argc - 2, argv + 2, {start_web});
   if (cmd == "report") return cmd_report(argc - 2, argv + 2);
   if (cmd == "route") return hilsim::router::route_main(argc - 2, argv + 2);
   std::fprintf(stderr, "hilsim: unknown command '%s'\n", cmd.c_str());

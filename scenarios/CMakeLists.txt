@@ -61,6 +61,16 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
                        PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
+# the live view in Debian's chromium (playwright-core): the page, the vehicle
+# where the simulation puts it, the GCS's armed/mode in the list, the camera
+# feed, WASD driving, the GPS-loss button, the control API's 4xx answers
+if(HILSIM_BUILD_TESTS AND TARGET hilsim AND TARGET hilsim-autopilot)
+  add_test(NAME web.view_in_chromium
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/web_view_test.sh ${PROJECT_BINARY_DIR} 24740 24745
+                   ${PROJECT_BINARY_DIR}/test-out/web)
+  set_tests_properties(web.view_in_chromium PROPERTIES LABELS web TIMEOUT 240 RUN_SERIAL TRUE)
+endif()
+
 # a real PX4 SITL (HILSIM_PX4_BUILD, docs/autopilots/px4.md) flies the shipped
 # presets with a first-sender ground station; skipped (exit 77) without it
 if(HILSIM_BUILD_TESTS AND TARGET hilsim)

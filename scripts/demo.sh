@@ -13,7 +13,9 @@
 #                   [--approach N,E,H] [--seed N] [--wind N,E] [--max-error-cm C] [--max-descent-s S]
 #                   [--crossing] [--lighting noon|morning|dusk|overcast|fog|night] [--noise STD]
 #                   [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
-#                   [--out DIR] [--build DIR] [--no-setup]
+#                   [--web [ADDR:]PORT] [--out DIR] [--build DIR] [--no-setup]
+# --web: serve the live 3D view while it flies (e.g. --web 8080, then open
+# http://127.0.0.1:8080/; docs/web.md).
 # --crossing: someone (a 1.7 m box, not solid) walks back and forth across
 # the pad during the landing, hiding part of it from the camera.
 # --lighting: the cameras' lighting preset (render/lighting.h); --noise: the
@@ -40,6 +42,7 @@ px4_build=${HILSIM_PX4_BUILD:-}
 crossing=0
 lighting=""
 noise=""
+web_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --guidance) guidance="$2"; shift 2 ;;
@@ -58,8 +61,9 @@ while [ $# -gt 0 ]; do
     --crossing) crossing=1; shift ;;
     --lighting) lighting="$2"; shift 2 ;;
     --noise) noise="$2"; shift 2 ;;
+    --web) web_args=(--web "$2"); shift 2 ;;
     --no-setup) setup=0; shift ;;
-    -h|--help) sed -n 2,27p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,30p "$0"; exit 0 ;;
     *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -126,7 +130,7 @@ trap cleanup EXIT
 echo "demo: the case study — hilsim core, $autopilot autopilot, companion ($guidance), ground station (logs in $out/)"
 if [ "$autopilot" = px4 ]; then
   # hilsim starts PX4 (none_iris airframe + scenarios/px4/x500.env); its log is the "autopilot" log here
-  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet --px4 "$px4_build" --px4-out "$out/px4" \
+  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet --px4 "$px4_build" --px4-out "$out/px4" "${web_args[@]}" \
     > "$out/core.txt" 2> "$out/core.log" &
   core=$!
   pids+=("$core")
@@ -134,7 +138,7 @@ if [ "$autopilot" = px4 ]; then
   ln -sf px4/x500_0/px4.log "$out/autopilot.log"
   touch "$out/autopilot.log"
 else
-  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet > "$out/core.txt" 2> "$out/core.log" &
+  "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet "${web_args[@]}" > "$out/core.txt" 2> "$out/core.log" &
   core=$!
   pids+=("$core")
   "$bin/hilsim-autopilot" -i 0 --gcs none --params none --timing-log "$out/timing" 2> "$out/autopilot.log" &
@@ -148,6 +152,10 @@ node tools/gcs/mission_gcs.js --port 14550 --vehicles 1 --plan "$plan" --timeout
   > "$out/gcs.jsonl" 2> "$out/gcs.log" &
 gcs=$!
 
+if [ ${#web_args[@]} -gt 0 ]; then
+  for _ in $(seq 50); do grep -q "live view at" "$out/core.log" && break; sleep 0.1; done
+  echo "demo: $(grep -o "live view at .*" "$out/core.log" | head -1)"
+fi
 # progress while it flies: the autopilot's and the companion's events as they come
 shown_a=0
 shown_c=0

@@ -14,6 +14,7 @@ packages=(
   libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   gstreamer1.0-plugins-ugly gstreamer1.0-libav
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libboost-dev chromium
   python3 python3-matplotlib python3-numpy
   socat
 )
@@ -36,10 +37,13 @@ else
   echo "setup: all Debian packages present"
 fi
 
-# npm packages for the cross-implementation tests, pinned by package-lock.json
-if [ -f test/node/package-lock.json ]; then
-  if [ ! -d test/node/node_modules ] || [ test/node/package-lock.json -nt test/node/node_modules ]; then
-    echo "setup: npm ci in test/node"
-    (cd test/node && npm ci --no-audit --no-fund --loglevel=error)
+# npm packages, pinned by package-lock.json: the tests' independent peers
+# (node-mavlink, playwright-core) and the web view's page (three, uPlot, esbuild)
+for dir in test/node src/web/page; do
+  if [ -f "$dir/package-lock.json" ]; then
+    if [ ! -d "$dir/node_modules" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules" ]; then
+      echo "setup: npm ci in $dir"
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
   fi
-fi
+done

@@ -188,6 +188,10 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   go.realtime = realtime;
   go.tlog = options_.tlog;
   gs_ = std::make_unique<GroundStation>(go);
+  std::vector<int> sysids;
+  for (const auto& s : sessions_) sysids.push_back(s->config().sysid);
+  telemetry_ = std::make_unique<TelemetryBoard>(sysids);
+  gs_->set_telemetry_board(telemetry_.get());
   for (const std::string& spec : scenario_.ground_stations) gs_->add_endpoint(spec);
   for (const std::string& spec : scenario_.endpoints) gs_->add_endpoint(spec);
   for (auto& shard : shards_)
@@ -210,6 +214,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
 }
 
 FrameworkCore::~FrameworkCore() { stop(); }
+
+double FrameworkCore::elapsed_s() const { return ns_to_s(io::monotonic_now_ns() - t_start_ns_); }
 
 namespace {
 

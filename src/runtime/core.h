@@ -60,9 +60,15 @@ class FrameworkCore {
   double wall_seconds() const { return wall_s_; }
   // the in-process world (null without a `world:` section)
   const world::World* world() const { return world_.get(); }
+  // the same, for the one thread that drives the driven objects (the web view)
+  world::World* mutable_world() { return world_.get(); }
   const CameraService* cameras() const { return cameras_.get(); }
   // log the vehicles' collision events (wait() does this every 5 ms)
   void drain_collision_events();
+  // what the router hears each vehicle say (armed, mode, battery, GPS, texts), in session order
+  TelemetryBoard& telemetry() { return *telemetry_; }
+  // wall seconds since start() (call after start(), from any thread)
+  double elapsed_s() const;
   // SE-thread cycles so far (0 without a world)
   std::uint64_t se_cycles() const { return se_cycles_.load(); }
 
@@ -73,6 +79,7 @@ class FrameworkCore {
   std::unique_ptr<CameraService> cameras_;  // outlives the sessions (a lockstep step may wait on it)
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
+  std::unique_ptr<TelemetryBoard> telemetry_;  // outlives gs_
   std::unique_ptr<GroundStation> gs_;
   std::thread se_thread_;
   std::atomic<bool> se_stop_{false};

@@ -2,16 +2,18 @@
 
 #include <stdexcept>
 
+#include "io/clock.h"
 #include "io/endpoint_spec.h"
 #include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 
 GroundStation::GroundStation(GroundStationOptions options) : options_(std::move(options)), hub_(router_) {
-  if (!options_.tlog.empty()) {
-    tlog_ = std::make_unique<router::TlogWriter>(options_.tlog);
-    router_.set_tap([this](const router::Link&, const mavlink::Frame& f) { tlog_->write(f, router::unix_time_us()); });
-  }
+  if (!options_.tlog.empty()) tlog_ = std::make_unique<router::TlogWriter>(options_.tlog);
+  router_.set_tap([this](const router::Link&, const mavlink::Frame& f) {
+    if (tlog_) tlog_->write(f, router::unix_time_us());
+    if (board_) board_->observe(f, io::monotonic_now_ns());
+  });
 }
 
 GroundStation::~GroundStation() {

@@ -21,6 +21,7 @@
 #include "router/router.h"
 #include "router/tlog.h"
 #include "runtime/shard.h"
+#include "runtime/telemetry_board.h"
 
 namespace hilsim::runtime {
 
@@ -39,6 +40,8 @@ class GroundStation {
   void add_endpoint(const std::string& spec, const router::AttachOptions& options = {});
   // a vehicle's queue link and the shard that serves it
   void add_vehicle(router::QueueLink& link, Shard& shard);
+  // what the router hears the vehicles say, for viewers (before start; not owned)
+  void set_telemetry_board(TelemetryBoard* board) { board_ = board; }
 
   void start();
   void request_stop();
@@ -56,6 +59,7 @@ class GroundStation {
   router::Router router_;
   router::EndpointHub hub_;
   std::unique_ptr<router::TlogWriter> tlog_;
+  TelemetryBoard* board_ = nullptr;
   struct VehicleLink {
     router::QueueLink* link;
     Shard* shard;

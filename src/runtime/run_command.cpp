@@ -59,6 +59,10 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       c.px4_build = value();
     else if (a == "--px4-out")
       c.px4_out = value();
+    else if (a == "--web")
+      c.web = value();
+    else if (a == "--web-readonly")
+      c.web_readonly = true;
     else if (a.rfind("--", 0) == 0)
       throw std::invalid_argument("unknown option '" + a + "'");
     else if (c.scenario.empty())
@@ -67,15 +71,18 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       throw std::invalid_argument("more than one scenario file given ('" + c.scenario + "', '" + a + "')");
   }
   if (c.scenario.empty()) throw std::invalid_argument("no scenario file given");
+  if (c.web_readonly && c.web.empty()) throw std::invalid_argument("--web-readonly needs --web [ADDR:]PORT");
   return c;
 }
 
-int run_main(int argc, char** argv) {
+int run_main(int argc, char** argv, const RunHooks& hooks) {
   const std::vector<std::string> args(argv, argv + argc);
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
         "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
+        "                  [--web [ADDR:]PORT [--web-readonly]]\n"
+        "  --web PORT  serve the live 3D view and control API (loopback unless ADDR is given; docs/web.md)\n"
         "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: "
         "PX4-Autopilot/build/px4_sitl_default),\n"
         "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's "
@@ -123,7 +130,21 @@ int run_main(int argc, char** argv) {
                      static_cast<int>(p.pid), p.env_file.empty() ? "" : (", parameters " + p.env_file).c_str(),
                      p.log_path.c_str());
     }
+    std::function<void()> stop_hooks;
+    if (hooks.started) {
+      try {
+        stop_hooks = hooks.started(core, cmd);
+      } catch (...) {
+        core.request_stop();
+        if (px4) px4->stop();
+        core.stop();
+        pthread_kill(watcher.native_handle(), SIGTERM);
+        watcher.join();
+        throw;
+      }
+    }
     core.wait();
+    if (stop_hooks) stop_hooks();
     if (px4) px4->stop();
     core.stop();
     pthread_kill(watcher.native_handle(), SIGTERM);  // release the watcher if no signal came

@@ -14,7 +14,10 @@
 //   --px4 BUILD_DIR    start one unmodified PX4 SITL per px4-sitl vehicle (px4_launcher.h),
 //                      working directories and logs under --px4-out (default out/px4)
 //   --px4-out DIR
+//   --web [ADDR:]PORT  serve the live view (src/web, added by the hilsim program through RunHooks)
+//   --web-readonly     the view's control API refuses commands
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,10 +31,19 @@ struct RunCommand {
   double stats_interval_s = 0;
   std::string px4_build;  // --px4: launch PX4 SITL instances
   std::string px4_out = "out/px4";  // --px4-out
+  std::string web;  // --web ADDR:PORT (empty: no view)
+  bool web_readonly = false;
+};
+
+// What the program adds around a run from layers above runtime (the web
+// view): `started` is called once the core runs and returns what stops it
+// (called before the core stops). Throwing from it ends the run with the error.
+struct RunHooks {
+  std::function<std::function<void()>(FrameworkCore&, const RunCommand&)> started;
 };
 
 // throws std::invalid_argument naming the bad argument
 RunCommand parse_run_args(const std::vector<std::string>& args);
-int run_main(int argc, char** argv);
+int run_main(int argc, char** argv, const RunHooks& hooks = {});
 
 }  // namespace hilsim::runtime

@@ -54,11 +54,13 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
   exchange_period_ns_ = period_ns(imu_rate > 0 ? imu_rate : vehicle_->sim_rate_hz());
   if (config_.link.kind == LinkKind::kPx4HitlSerial || options_.sync == SyncMode::kSimulatorDriven)
     exchange_period_ns_ = std::max(exchange_period_ns_, period_ns(config_.link.hitl_rate_hz));
+  control_.speed.store(options_.speed);
+  applied_speed_ = options_.speed;
 }
 
 VehicleSession::~VehicleSession() {
   if (reactor_) {
-    for (io::TimerId t : {free_run_timer_, watchdog_timer_, paced_timer_})
+    for (io::TimerId t : {free_run_timer_, watchdog_timer_, paced_timer_, pause_timer_})
       if (t != io::kNoTimer) reactor_->cancel_timer(t);
   }
 }
@@ -182,7 +184,18 @@ void VehicleSession::on_link_down() {
 
 void VehicleSession::start_free_running(TimeNs period) {
   if (free_run_timer_ != io::kNoTimer || !reactor_) return;
-  free_run_timer_ = reactor_->add_timer(period, [this] { exchange(0); });
+  free_run_timer_ = reactor_->add_timer(period, [this] {
+    if (held_by_pause()) {
+      if (!holding_) {
+        holding_ = true;
+        ++stats_.paused_holds;
+        publish_view(last_sns_tx_ns_);  // viewers see the pause
+      }
+      return;
+    }
+    holding_ = false;
+    exchange(0);
+  });
 }
 
 void VehicleSession::stop_free_running() {
@@ -193,7 +206,7 @@ void VehicleSession::stop_free_running() {
 void VehicleSession::watchdog(TimeNs now_ns) {
   if (options_.sync != SyncMode::kLockstep || state_ != LinkState::kLocked) return;
   const TimeNs timeout = s_to_ns(config_.link.timeout_s);
-  if (now_ns - last_answer_ns_ > timeout && paced_timer_ == io::kNoTimer && !finished()) {
+  if (now_ns - last_answer_ns_ > timeout && paced_timer_ == io::kNoTimer && !holding_ && !finished()) {
     ++stats_.stalls;
     log("autopilot stalled: no HIL_ACTUATOR_CONTROLS for %.3f s; stepping at real-time pace until it answers",
         config_.link.timeout_s);
@@ -203,6 +216,10 @@ void VehicleSession::watchdog(TimeNs now_ns) {
 }
 
 void VehicleSession::on_bytes(const std::uint8_t* data, std::size_t len, TimeNs rx_ns) {
+  if (link_cut(rx_ns)) {
+    ++stats_.cut_frames;
+    return;
+  }
   parser_.feed(data, len, [&](const mavlink::Frame& f) { on_frame(f, rx_ns); });
 }
 
@@ -255,25 +272,14 @@ void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
         sim_start_us_ = last_sensor_time_us_;
       }
       last_answer_ns_ = rx_ns;
+      last_act_rx_ns_ = rx_ns;
       if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
-      if (options_.speed > 0) {
-        // real-time factor cap: do not run ahead of wall time * speed
-        const double sim_elapsed_s = static_cast<double>(last_sensor_time_us_ - sim_start_us_) * 1e-6;
-        const TimeNs due = wall_start_ns_ + s_to_ns(sim_elapsed_s / options_.speed);
-        const TimeNs now = io::monotonic_now_ns();
-        if (due > now + 20 * kNsPerUs) {
-          paced_timer_ = reactor_->add_oneshot_timer(due - now, [this, rx_ns] {
-            paced_timer_ = io::kNoTimer;
-            exchange(rx_ns);
-          });
-          return;
-        }
-      }
-      exchange(rx_ns);
+      step_or_hold(rx_ns);
       break;
     }
     case SyncMode::kBoardDriven:
       last_answer_ns_ = rx_ns;
+      last_act_rx_ns_ = rx_ns;
       if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
       exchange(rx_ns);
       break;
@@ -282,12 +288,108 @@ void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
   }
 }
 
+bool VehicleSession::held_by_pause() const {
+  if (options_.sync != SyncMode::kLockstep || !control_.paused.load(std::memory_order_relaxed)) return false;
+  return last_sensor_time_us_ >= control_.step_until_us.load(std::memory_order_relaxed);
+}
+
+void VehicleSession::step_or_hold(TimeNs rx_ns) {
+  if (held_by_pause()) {
+    if (!holding_) ++stats_.paused_holds;
+    holding_ = true;
+    held_rx_ns_ = rx_ns;
+    if (pause_timer_ == io::kNoTimer)
+      pause_timer_ = reactor_->add_oneshot_timer(10 * kNsPerMs, [this] {
+        pause_timer_ = io::kNoTimer;
+        if (holding_) step_or_hold(held_rx_ns_);
+      });
+    publish_view(last_sns_tx_ns_);  // viewers see the pause
+    return;
+  }
+  const double speed = control_.speed.load(std::memory_order_relaxed);
+  if (holding_ || speed != applied_speed_) {
+    // resumed or a new cap: pace from here, not from before the pause
+    holding_ = false;
+    applied_speed_ = speed;
+    wall_start_ns_ = io::monotonic_now_ns();
+    sim_start_us_ = last_sensor_time_us_;
+  }
+  if (speed > 0) {
+    // real-time factor cap: do not run ahead of wall time * speed
+    const double sim_elapsed_s = static_cast<double>(last_sensor_time_us_ - sim_start_us_) * 1e-6;
+    const TimeNs due = wall_start_ns_ + s_to_ns(sim_elapsed_s / speed);
+    const TimeNs now = io::monotonic_now_ns();
+    if (due > now + 20 * kNsPerUs) {
+      paced_timer_ = reactor_->add_oneshot_timer(due - now, [this, rx_ns] {
+        paced_timer_ = io::kNoTimer;
+        exchange(rx_ns);
+      });
+      return;
+    }
+  }
+  exchange(rx_ns);
+}
+
+void VehicleSession::apply_controls() {
+  const std::uint32_t motors = control_.failed_motors.load(std::memory_order_relaxed);
+  if (motors != applied_motors_) {
+    for (int i = 0; i < 32; ++i)
+      if (((motors ^ applied_motors_) >> i) & 1u) {
+        const bool failed = ((motors >> i) & 1u) != 0;
+        if (vehicle_->set_actuator_failed(i, failed)) log("fault: motor %d %s", i + 1, failed ? "failed" : "restored");
+      }
+    applied_motors_ = motors;
+  }
+  const float noise = control_.noise_scale.load(std::memory_order_relaxed);
+  if (noise != applied_noise_) {
+    vehicle_->set_sensor_noise_scale(noise);
+    applied_noise_ = noise;
+    log("fault: sensor noise x%.3g", static_cast<double>(noise));
+  }
+  const std::uint32_t gust = control_.gust_seq.load(std::memory_order_acquire);
+  if (gust != applied_gust_seq_) {
+    applied_gust_seq_ = gust;
+    const Vec3 peak(control_.gust_n.load(std::memory_order_relaxed), control_.gust_e.load(std::memory_order_relaxed),
+                    control_.gust_d.load(std::memory_order_relaxed));
+    const double duration = control_.gust_duration_s.load(std::memory_order_relaxed);
+    vehicle_->command_gust(vehicle_->time_ns(), peak, duration);
+    log("fault: wind gust %.1f m/s for %.1f s", peak.norm(), duration);
+  }
+}
+
+void VehicleSession::publish_view(TimeNs sns_tx_ns) {
+  const sim::KinematicSample& k = vehicle_->truth();
+  ViewSample v;
+  v.sim_time_us = last_sensor_time_us_;
+  v.wall_ns = io::monotonic_now_ns();
+  for (int i = 0; i < 3; ++i) {
+    v.p_ned_m[i] = static_cast<float>(k.state.p_ned_m(i));
+    v.v_ned_m_s[i] = static_cast<float>(k.state.v_ned_m_s(i));
+    v.wind_ned_m_s[i] = static_cast<float>(vehicle_->environment_sample().wind_ned_m_s(i));
+  }
+  v.q_ned_body[0] = static_cast<float>(k.state.q_ned_body.w());
+  v.q_ned_body[1] = static_cast<float>(k.state.q_ned_body.x());
+  v.q_ned_body[2] = static_cast<float>(k.state.q_ned_body.y());
+  v.q_ned_body[3] = static_cast<float>(k.state.q_ned_body.z());
+  for (int i = 0; i < 8; ++i) v.motors[i] = static_cast<float>(held_.controls[static_cast<std::size_t>(i)]);
+  v.armed = held_.armed;
+  v.on_ground = k.on_ground;
+  v.paused = holding_;
+  v.link_state = static_cast<std::uint8_t>(state_);
+  v.exchanges = stats_.exchanges;
+  v.impacts = stats_.impacts;
+  v.l_sim_ns = last_act_rx_ns_ > 0 && sns_tx_ns >= last_act_rx_ns_ ? sns_tx_ns - last_act_rx_ns_ : -1;
+  v.t_sns_ns = last_sns_tx_ns_ > 0 && sns_tx_ns > last_sns_tx_ns_ ? sns_tx_ns - last_sns_tx_ns_ : -1;
+  view_.write(v);
+}
+
 void VehicleSession::on_tick(TimeNs /*now_ns*/) {
   if (!finished()) exchange(0);
 }
 
 void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   if (finished()) return;
+  apply_controls();
   const TimeNs t0 = io::monotonic_now_ns();
   // sub-steps until the IMU's next sample; gather what the sensors updated on the way
   std::uint32_t fields = 0;
@@ -305,7 +407,12 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   const std::uint64_t time_usec = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
   const sim::SensorOutputs& s = vehicle_->sensors();
 
-  if (gps) send_frame(publisher_.hil_gps(s.gps, time_usec));
+  if (gps) {
+    if (control_.gps_lost.load(std::memory_order_relaxed))
+      ++stats_.gps_dropped;
+    else
+      send_frame(publisher_.hil_gps(s.gps, time_usec));
+  }
   if (range) send_frame(publisher_.distance_sensor(s.range, time_usec));
   if (flow) send_frame(publisher_.hil_optical_flow(s.optical_flow, time_usec));
   if (ground_truth_interval_us_ > 0 && time_usec >= next_ground_truth_us_) {
@@ -321,7 +428,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
     next_system_time_us_ = time_usec + 1000000;
   }
   const mavlink::Frame sensor = publisher_.hil_sensor(s, fields, time_usec);
-  if (!link_ || !link_->send(sensor.data(), sensor.size())) ++stats_.send_failures;
+  send_frame(sensor);
   const TimeNs t2 = io::monotonic_now_ns();
 
   if (TimingRecord* r = timing_.begin(exchange_k_)) {
@@ -336,6 +443,8 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   last_sensor_time_us_ = time_usec;
   ++exchange_k_;
   ++stats_.exchanges;
+  publish_view(t2);
+  last_sns_tx_ns_ = t2;
   if ((exchange_k_ & 255u) == 0) note_refused_clients();
   drain_from_router();
   if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {
@@ -550,6 +659,10 @@ void VehicleSession::step_vehicle() {
 }
 
 void VehicleSession::send_frame(const mavlink::Frame& f) {
+  if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(io::monotonic_now_ns())) {
+    ++stats_.cut_frames;
+    return;
+  }
   if (!link_ || !link_->send(f.data(), f.size())) ++stats_.send_failures;
 }
 
@@ -557,6 +670,8 @@ void VehicleSession::drain_from_router() {
   // priority lane: router traffic may fill only part of the link's queue, so
   // HIL frames (sensors) always find room; the rest waits in the QueueLink
   constexpr std::size_t kRouterBacklogFrames = 32;
+  // a cut link: frames wait in the QueueLink until it is back
+  const bool cut = control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(io::monotonic_now_ns());
   while (const mavlink::Frame* f = router_link_.peek_outgoing()) {
     // commands to the vehicle's cameras are answered here, not passed to the autopilot
     if (camera_mavlink_ &&
@@ -566,6 +681,7 @@ void VehicleSession::drain_from_router() {
       continue;
     }
     if (link_ && link_->tx_queue_depth() >= kRouterBacklogFrames) break;
+    if (cut) break;
     if (link_ && config_.link.kind != LinkKind::kArduPilotJson) link_->send(f->data(), f->size());
     router_link_.pop_outgoing();
     ++stats_.from_router;
@@ -573,6 +689,10 @@ void VehicleSession::drain_from_router() {
 }
 
 void VehicleSession::on_servo_datagram(const std::uint8_t* data, std::size_t len, TimeNs rx_ns) {
+  if (link_cut(rx_ns)) {
+    ++stats_.cut_frames;
+    return;
+  }
   const auto packet = parse_servo_packet(data, len);
   if (!packet) {
     ++stats_.invalid_packets;

@@ -39,6 +39,7 @@
 
 #include "common/mailbox.h"
 #include "common/relaxed_counter.h"
+#include "common/seqlock.h"
 #include "common/spsc_queue.h"
 #include "io/endpoint.h"
 #include "io/reactor.h"
@@ -50,6 +51,7 @@
 #include "runtime/hil_messages.h"
 #include "runtime/remote_world.h"
 #include "runtime/scenario.h"
+#include "runtime/session_control.h"
 #include "runtime/synthetic_environment.h"
 #include "runtime/timing_log.h"
 #include "runtime/world_messages.h"
@@ -95,6 +97,10 @@ struct SessionStats {
   RelaxedCounter world_ns;  // CPU spent in world queries (collide + reaction), ns
   RelaxedCounter lost_events;  // collision events the log queue had no room for
   RelaxedCounter world_messages;  // world sensor and collision MAVLink messages sent
+  // faults and controls (runtime/session_control.h)
+  RelaxedCounter gps_dropped;  // HIL_GPS not sent while the GPS is lost
+  RelaxedCounter cut_frames;  // frames not sent or not read while the link is cut
+  RelaxedCounter paused_holds;  // autopilot answers held by a pause
 };
 
 class VehicleSession {
@@ -125,6 +131,11 @@ class VehicleSession {
   // collisions with their L_impact (kept while the timing log is on, up to 4096)
   const std::vector<ImpactRecord>& impacts() const { return impacts_; }
   router::QueueLink& router_link() { return router_link_; }
+  // commands from other threads (pause, speed, faults), acted on within an exchange
+  SessionControl& control() { return control_; }
+  const SessionControl& control() const { return control_; }
+  // the newest state for viewers (any thread)
+  ViewSample view() const { return view_.read(); }
   // the in-process world: this vehicle's view (the Vehicle was built with it as
   // its WorldQuery); contacts are found after every step and their reaction
   // acts over the next one
@@ -202,6 +213,24 @@ class VehicleSession {
   std::uint64_t exchange_k_ = 0;
   std::atomic<bool> finished_{false};
   SessionStats stats_;
+  // controls (session_control.h): what the session thread has applied so far
+  SessionControl control_;
+  SeqLock<ViewSample> view_;
+  void apply_controls();
+  bool link_cut(TimeNs now_ns) const { return control_.link_cut_until_ns.load(std::memory_order_relaxed) > now_ns; }
+  // lockstep: step now, or hold the answer while paused (polled every 10 ms)
+  void step_or_hold(TimeNs rx_ns);
+  bool held_by_pause() const;
+  void publish_view(TimeNs sns_tx_ns);
+  bool holding_ = false;
+  TimeNs held_rx_ns_ = 0;
+  io::TimerId pause_timer_ = io::kNoTimer;
+  double applied_speed_ = 0;
+  std::uint32_t applied_motors_ = 0;
+  float applied_noise_ = 1.0f;
+  std::uint32_t applied_gust_seq_ = 0;
+  TimeNs last_sns_tx_ns_ = 0;
+  TimeNs last_act_rx_ns_ = 0;
   // synthetic environment (only with a world)
   void step_vehicle();
   bool world_ = false;

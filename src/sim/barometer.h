@@ -46,6 +46,11 @@ class Barometer {
   const BaroSample& measure(TimeNs t_ns, double altitude_msl_m);
   const BaroSample& sample() const { return sample_; }
   double pressure_bias_pa() const { return pressure_noise_.bias(); }
+  // fault injection: white noise times `scale`
+  void set_noise_scale(double scale) {
+    pressure_noise_.set_white_scale(scale);
+    temperature_noise_.set_white_scale(scale);
+  }
 
  private:
   BarometerConfig config_;

@@ -75,6 +75,10 @@ class Environment {
   // the wind at the last sampled time
   Vec3 wind_ned_m_s() const { return wind_.wind_ned_m_s(); }
   const WindModel& wind() const { return wind_; }
+  // fault injection and scripts: see WindModel::command_gust
+  void command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s) {
+    wind_.command_gust(start_ns, peak_ned_m_s, duration_s);
+  }
 
  private:
   EnvironmentConfig config_;

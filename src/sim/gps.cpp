@@ -35,8 +35,9 @@ const GpsSample& Gps::measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ne
   gm_error_ned_m_ = Vec3(gm_phi_ * gm_error_ned_m_.x() + gm_gain_h_ * rng_.gaussian(),
                          gm_phi_ * gm_error_ned_m_.y() + gm_gain_h_ * rng_.gaussian(),
                          gm_phi_ * gm_error_ned_m_.z() + gm_gain_v_ * rng_.gaussian());
-  const Vec3 white(c.horizontal_noise_stddev_m * rng_.gaussian(), c.horizontal_noise_stddev_m * rng_.gaussian(),
-                   c.vertical_noise_stddev_m * rng_.gaussian());
+  const double k = noise_scale_;
+  const Vec3 white(k * c.horizontal_noise_stddev_m * rng_.gaussian(), k * c.horizontal_noise_stddev_m * rng_.gaussian(),
+                   k * c.vertical_noise_stddev_m * rng_.gaussian());
   const geo::GeodeticPosition g = geodesy.geodetic_from_ned(p_ned_m + gm_error_ned_m_ + white);
 
   GpsSample m;
@@ -45,9 +46,9 @@ const GpsSample& Gps::measure(TimeNs t_ns, const Vec3& p_ned_m, const Vec3& v_ne
   m.lat_deg = g.lat_deg;
   m.lon_deg = g.lon_deg;
   m.alt_msl_m = g.alt_m;
-  m.v_ned_m_s = v_ned_m_s + Vec3(c.horizontal_velocity_noise_stddev_m_s * rng_.gaussian(),
-                                 c.horizontal_velocity_noise_stddev_m_s * rng_.gaussian(),
-                                 c.vertical_velocity_noise_stddev_m_s * rng_.gaussian());
+  m.v_ned_m_s = v_ned_m_s + k * Vec3(c.horizontal_velocity_noise_stddev_m_s * rng_.gaussian(),
+                                     c.horizontal_velocity_noise_stddev_m_s * rng_.gaussian(),
+                                     c.vertical_velocity_noise_stddev_m_s * rng_.gaussian());
   m.ground_speed_m_s = std::hypot(m.v_ned_m_s.x(), m.v_ned_m_s.y());
   double course = std::atan2(m.v_ned_m_s.y(), m.v_ned_m_s.x()) * kRadToDeg;
   if (course < 0.0) course += 360.0;

@@ -72,6 +72,8 @@ class Gps {
   const GpsSample& sample() const { return sample_; }
   // the present Gauss-Markov position error (NED, m)
   const Vec3& position_error_ned_m() const { return gm_error_ned_m_; }
+  // fault injection: white position and velocity noise times `scale` (the wander unchanged)
+  void set_noise_scale(double scale) { noise_scale_ = scale; }
 
  private:
   GpsConfig config_;
@@ -82,6 +84,7 @@ class Gps {
   double eph_m_ = 0.0, epv_m_ = 0.0;
   DelayLine<GpsSample> delay_;
   GpsSample sample_;
+  double noise_scale_ = 1.0;
 };
 
 }  // namespace hilsim::sim

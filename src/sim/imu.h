@@ -71,6 +71,11 @@ class Imu {
   const ImuSample& sample() const { return sample_; }
   Vec3 accel_bias() const { return accel_noise_.bias(); }
   Vec3 gyro_bias() const { return gyro_noise_.bias(); }
+  // fault injection: white noise times `scale`
+  void set_noise_scale(double scale) {
+    accel_noise_.set_white_scale(scale);
+    gyro_noise_.set_white_scale(scale);
+  }
   const ImuConfig& config() const { return config_; }
 
  private:

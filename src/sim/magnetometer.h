@@ -42,6 +42,8 @@ class Magnetometer {
   const MagSample& measure(TimeNs t_ns, const Quat& q_ned_body, const Vec3& field_ned_gauss);
   const MagSample& sample() const { return sample_; }
   Vec3 bias() const { return noise_.bias(); }
+  // fault injection: white noise times `scale`
+  void set_noise_scale(double scale) { noise_.set_white_scale(scale); }
 
  private:
   MagnetometerConfig config_;

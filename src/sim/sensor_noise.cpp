@@ -28,7 +28,8 @@ NoiseChannel::NoiseChannel(const NoiseModelConfig& config, double constant_bias,
 }
 
 double NoiseChannel::apply(double truth, Rng& rng) {
-  const double out = truth + constant_bias_ + drift_ + (white_sigma_ > 0.0 ? white_sigma_ * rng.gaussian() : 0.0);
+  const double out =
+      truth + constant_bias_ + drift_ + (white_sigma_ > 0.0 ? white_scale_ * white_sigma_ * rng.gaussian() : 0.0);
   if (drift_sigma_ > 0.0 && ++drift_count_ >= drift_every_) {
     drift_count_ = 0;
     drift_ = drift_phi_ * drift_ + drift_sigma_ * rng.gaussian();

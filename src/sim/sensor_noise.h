@@ -49,11 +49,14 @@ class NoiseChannel {
   // the present total bias (constant + turn-on + drift)
   double bias() const { return constant_bias_ + drift_; }
   double white_sigma() const { return white_sigma_; }
+  // fault injection: the white noise times `scale` (1: as configured); bias unchanged
+  void set_white_scale(double scale) { white_scale_ = scale; }
 
  private:
   double constant_bias_ = 0.0;  // configured constant plus the turn-on draw
   double drift_ = 0.0;
   double white_sigma_ = 0.0;
+  double white_scale_ = 1.0;
   double drift_phi_ = 1.0;
   double drift_sigma_ = 0.0;
   int drift_every_ = 1;
@@ -67,6 +70,9 @@ class NoiseChannel3 {
   NoiseChannel3(const NoiseModelConfig& config, const Vec3& constant_bias, double sample_rate_hz, Rng& rng);
   Vec3 apply(const Vec3& truth, Rng& rng);
   Vec3 bias() const { return Vec3(c_[0].bias(), c_[1].bias(), c_[2].bias()); }
+  void set_white_scale(double scale) {
+    for (NoiseChannel& c : c_) c.set_white_scale(scale);
+  }
 
  private:
   NoiseChannel c_[3];

@@ -63,4 +63,11 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
   }
 }
 
+void SensorSuite::set_noise_scale(double scale) {
+  if (imu_) imu_->set_noise_scale(scale);
+  if (mag_) mag_->set_noise_scale(scale);
+  if (baro_) baro_->set_noise_scale(scale);
+  if (gps_) gps_->set_noise_scale(scale);
+}
+
 }  // namespace hilsim::sim

@@ -105,6 +105,10 @@ class SensorSuite {
   const Rangefinder* rangefinder() const { return range_ ? &*range_ : nullptr; }
   const OpticalFlow* optical_flow() const { return flow_ ? &*flow_ : nullptr; }
 
+  // fault injection: the white noise of the IMU, magnetometer, barometer and
+  // GPS times `scale` (1: as configured; biases and the GPS wander unchanged)
+  void set_noise_scale(double scale);
+
  private:
   SensorSuiteConfig config_;
   std::optional<Imu> imu_;

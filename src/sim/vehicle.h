@@ -46,6 +46,11 @@ class Vehicle {
   void reset();
   // fault injection (DynamicsModel::set_actuator_failed); false when the model has none
   bool set_actuator_failed(int channel, bool failed) { return model_->set_actuator_failed(channel, failed); }
+  // fault injection: SensorSuite::set_noise_scale, Environment::command_gust
+  void set_sensor_noise_scale(double scale) { sensors_.set_noise_scale(scale); }
+  void command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s) {
+    environment_.command_gust(start_ns, peak_ned_m_s, duration_s);
+  }
 
   const std::string& name() const { return setup_.name; }
   std::uint64_t step_index() const { return step_; }

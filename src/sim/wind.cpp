@@ -150,6 +150,13 @@ void WindModel::step_gusts(double t_s) {
   }
 }
 
+void WindModel::command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s) {
+  if (!(duration_s > 0.0)) throw std::invalid_argument("command_gust: duration must be > 0 s");
+  commanded_start_ns_ = start_ns;
+  commanded_duration_s_ = duration_s;
+  commanded_peak_ned_m_s_ = peak_ned_m_s;
+}
+
 void WindModel::advance(TimeNs t_ns, double height_agl_m) {
   if (!started_) {
     started_ = true;
@@ -166,6 +173,15 @@ void WindModel::advance(TimeNs t_ns, double height_agl_m) {
     return;
   }
   if (t_ns <= last_t_ns_) return;
+  if (commanded_start_ns_ >= 0 && t_ns >= commanded_start_ns_) {
+    const double phase = ns_to_s(t_ns - commanded_start_ns_) / commanded_duration_s_;
+    if (phase >= 1.0) {
+      commanded_start_ns_ = -1;
+      commanded_ned_m_s_.setZero();
+    } else {
+      commanded_ned_m_s_ = commanded_peak_ned_m_s_ * (0.5 * (1.0 - std::cos(2.0 * kPi * phase)));
+    }
+  }
   const double dt_s = ns_to_s(t_ns - last_t_ns_);
   last_t_ns_ = t_ns;
   if (config_.gust.enabled) step_gusts(ns_to_s(t_ns));

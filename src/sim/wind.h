@@ -72,7 +72,12 @@ class WindModel {
   // steps gusts and turbulence to t_ns; height above ground sets the Dryden scales
   void advance(TimeNs t_ns, double height_agl_m);
 
-  Vec3 wind_ned_m_s() const { return config_.mean_ned_m_s + gust_ned_m_s_ + turbulence_ned_m_s_; }
+  Vec3 wind_ned_m_s() const { return config_.mean_ned_m_s + gust_ned_m_s_ + commanded_ned_m_s_ + turbulence_ned_m_s_; }
+  // one 1-cosine gust on request (fault injection, scripts): peak `peak_ned_m_s`
+  // at mid-gust, from sim time `start_ns` for `duration_s`; on top of the
+  // random gusts, whether those are enabled or not; a new one replaces it
+  void command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s);
+  const Vec3& commanded_gust_ned_m_s() const { return commanded_ned_m_s_; }
   const Vec3& gust_ned_m_s() const { return gust_ned_m_s_; }
   const Vec3& turbulence_ned_m_s() const { return turbulence_ned_m_s_; }
   // u, v, w in the wind-aligned frame
@@ -103,6 +108,11 @@ class WindModel {
   double gust_start_s_ = -1.0;
   Vec3 gust_peak_ned_m_s_ = Vec3::Zero();
   Vec3 gust_ned_m_s_ = Vec3::Zero();
+  // the commanded gust
+  TimeNs commanded_start_ns_ = -1;
+  double commanded_duration_s_ = 0.0;
+  Vec3 commanded_peak_ned_m_s_ = Vec3::Zero();
+  Vec3 commanded_ned_m_s_ = Vec3::Zero();
 
   // turbulence
   double reference_speed_m_s_ = 1.0;

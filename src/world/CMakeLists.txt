@@ -8,11 +8,11 @@ add_library(hilsim_mujoco INTERFACE)
 target_link_libraries(hilsim_mujoco INTERFACE ${HILSIM_MUJOCO_LIBRARY})
 target_include_directories(hilsim_mujoco SYSTEM INTERFACE ${HILSIM_MUJOCO_INCLUDE})
 hilsim_library(world
-  SOURCES world_config.cpp world.cpp contact_reaction.cpp world_sensors.cpp protocol.cpp
+  SOURCES world_config.cpp world.cpp contact_reaction.cpp world_sensors.cpp protocol.cpp scene_description.cpp
   DEPS hilsim::sim hilsim::math hilsim::common
   PRIVATE_DEPS hilsim_mujoco)
 hilsim_tests(world
-  SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp test/protocol_test.cpp
+  SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp test/protocol_test.cpp test/scene_description_test.cpp
   DEPS hilsim::world hilsim_mujoco)
 if(HILSIM_BUILD_FUZZ)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

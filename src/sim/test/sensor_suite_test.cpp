@@ -189,5 +189,37 @@ TEST(SensorSuite, DisabledSensorsStaySilent) {
   EXPECT_FALSE(suite.outputs().gps_updated);
 }
 
+// fault injection: "sensor noise x10" makes the white noise ten times larger
+TEST(SensorSuite, NoiseScaleMultipliesTheWhiteNoise) {
+  auto gyro_and_baro_std = [](double scale) {
+    Environment env(EnvironmentConfig{});
+    SensorSuite suite(all_sensors(250.0, 3));
+    suite.set_noise_scale(scale);
+    KinematicSample still;  // at rest: the readings vary by their noise only
+    double s1 = 0, s2 = 0, b1 = 0, b2 = 0;
+    int n = 0, nb = 0;
+    for (int i = 0; i < 5000; ++i) {
+      suite.update(i, i * 4 * kNsPerMs, still, env, env.sample(still.state.p_ned_m, i * 4 * kNsPerMs));
+      const double g = suite.outputs().imu.gyro_frd_rad_s.x();
+      s1 += g;
+      s2 += g * g;
+      ++n;
+      if (suite.outputs().baro_updated()) {
+        const double p = suite.outputs().baro.pressure_hpa;
+        b1 += p;
+        b2 += p * p;
+        ++nb;
+      }
+    }
+    return std::pair(std::sqrt(s2 / n - (s1 / n) * (s1 / n)), std::sqrt(b2 / nb - (b1 / nb) * (b1 / nb)));
+  };
+  const auto [g1, p1] = gyro_and_baro_std(1.0);
+  const auto [g10, p10] = gyro_and_baro_std(10.0);
+  EXPECT_GT(g1, 0.0);
+  EXPECT_NEAR(g10 / g1, 10.0, 1.0);
+  // the baro's bias drifts too (unscaled), so its ratio is a little under 10
+  EXPECT_GT(p10 / p1, 6.0);
+}
+
 }  // namespace
 }  // namespace hilsim::sim

@@ -151,5 +151,31 @@ TEST(Wind, GustsAreOneMinusCosinePulses) {
   EXPECT_NEAR(starts, 200, 30);
 }
 
+// a gust on request: 1-cosine from its start, the given peak at mid-gust, then calm
+TEST(Wind, CommandedGustRisesToItsPeakAndEnds) {
+  WindConfig c;
+  c.mean_ned_m_s = Vec3(1.0, 0.0, 0.0);
+  WindModel w(c, 5);
+  w.advance(0, 10.0);
+  w.command_gust(s_to_ns(1.0), Vec3(0.0, 6.0, 0.0), 2.0);
+  double peak = 0, peak_t = 0;
+  for (int i = 1; i <= 500; ++i) {  // 5 s at 100 Hz
+    const double t = i * 0.01;
+    w.advance(s_to_ns(t), 10.0);
+    const Vec3 g = w.wind_ned_m_s() - c.mean_ned_m_s;
+    EXPECT_NEAR(g.x(), 0.0, 1e-12);
+    if (t < 1.0 || t >= 3.0) {
+      EXPECT_NEAR(g.y(), 0.0, 1e-12) << "t = " << t;
+    }
+    if (g.y() > peak) {
+      peak = g.y();
+      peak_t = t;
+    }
+  }
+  EXPECT_NEAR(peak, 6.0, 1e-9);
+  EXPECT_NEAR(peak_t, 2.0, 1e-9);
+  EXPECT_THROW(w.command_gust(0, Vec3(1, 0, 0), 0.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hilsim::sim
