@@ -60,7 +60,9 @@ struct ViewSample {
   std::uint8_t link_state = 0;  // LinkState
   std::uint64_t exchanges = 0;
   std::uint64_t impacts = 0;
-  std::int64_t l_sim_ns = -1;  // last exchange: actuator received -> sensor sent (-1: none)
+  // last exchange: actuator received -> sensors sent (-1: none); when the speed cap
+  // held the answer, from its release (the cap's wait is deliberate, not latency)
+  std::int64_t l_sim_ns = -1;
   std::int64_t t_sns_ns = -1;  // last sensor period (wall)
 };
 

@@ -56,6 +56,7 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
     exchange_period_ns_ = std::max(exchange_period_ns_, period_ns(config_.link.hitl_rate_hz));
   control_.speed.store(options_.speed);
   applied_speed_ = options_.speed;
+  publish_view(0);  // viewers see the vehicle where it starts, before its first exchange
 }
 
 VehicleSession::~VehicleSession() {
@@ -322,7 +323,9 @@ void VehicleSession::step_or_hold(TimeNs rx_ns) {
     if (due > now + 20 * kNsPerUs) {
       paced_timer_ = reactor_->add_oneshot_timer(due - now, [this, rx_ns] {
         paced_timer_ = io::kNoTimer;
+        paced_exchange_ = true;  // the viewers' L_sim leaves the cap's deliberate wait out
         exchange(rx_ns);
+        paced_exchange_ = false;
       });
       return;
     }
@@ -378,7 +381,8 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   v.link_state = static_cast<std::uint8_t>(state_);
   v.exchanges = stats_.exchanges;
   v.impacts = stats_.impacts;
-  v.l_sim_ns = last_act_rx_ns_ > 0 && sns_tx_ns >= last_act_rx_ns_ ? sns_tx_ns - last_act_rx_ns_ : -1;
+  const TimeNs from = paced_exchange_ ? exchange_t0_ns_ : last_act_rx_ns_;
+  v.l_sim_ns = last_act_rx_ns_ > 0 && sns_tx_ns >= from ? sns_tx_ns - from : -1;
   v.t_sns_ns = last_sns_tx_ns_ > 0 && sns_tx_ns > last_sns_tx_ns_ ? sns_tx_ns - last_sns_tx_ns_ : -1;
   view_.write(v);
 }
@@ -391,6 +395,7 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   if (finished()) return;
   apply_controls();
   const TimeNs t0 = io::monotonic_now_ns();
+  exchange_t0_ns_ = t0;
   // sub-steps until the IMU's next sample; gather what the sensors updated on the way
   std::uint32_t fields = 0;
   bool gps = false, range = false, flow = false;

@@ -27,7 +27,12 @@ const Mat3& frd_from_flu() {
   return r;
 }
 
-double round_to(double v, double step) { return std::round(v / step) * step; }
+// rounded to a decimal step; dividing (not multiplying by the step) gives the
+// double nearest the decimal, so the JSON carries "0.7071", not "0.7071000000000001"
+double round_to(double v, double step) {
+  const double inv = std::round(1.0 / step);
+  return std::round(v * inv) / inv;
+}
 
 json vec(const Vec3& v, double step = 1e-3) {
   return json::array({round_to(v.x(), step), round_to(v.y(), step), round_to(v.z(), step)});
@@ -213,26 +218,29 @@ std::string ViewModel::state_json() {
     const Vec3 v_ned(v.v_ned_m_s[0], v.v_ned_m_s[1], v.v_ned_m_s[2]);
     const Quat q(v.q_ned_body[0], v.q_ned_body[1], v.q_ned_body[2], v.q_ned_body[3]);
     json motors = json::array();
-    for (float m : v.motors) motors.push_back(round_to(m, 1e-3));
+    const int n_motors = std::min(8, s.vehicle().model().actuator_count());
+    for (int k = 0; k < n_motors; ++k) motors.push_back(round_to(v.motors[k], 1e-3));
     json j = {{"name", s.name()},
               {"sim_s", round_to(static_cast<double>(v.sim_time_us) * 1e-6, 1e-3)},
               {"p", vec(enu_from_ned() * p_ned)},
               {"q", quat(enu_flu_from_ned_frd(q))},
               {"v", vec(enu_from_ned() * v_ned, 1e-2)},
               {"motors", motors},
-              {"on_ground", v.on_ground},
-              {"paused", v.paused},
               {"link", runtime::to_string(static_cast<runtime::LinkState>(v.link_state))},
               {"actuators_armed", v.armed},
               {"impacts", v.impacts},
               {"l_sim_us", v.l_sim_ns < 0 ? json(nullptr) : json(round_to(v.l_sim_ns * 1e-3, 0.1))},
               {"t_sns_us", v.t_sns_ns < 0 ? json(nullptr) : json(round_to(v.t_sns_ns * 1e-3, 0.1))},
               {"rtf", round_to(rtf_[i], 1e-3)}};
+    if (v.paused) j["paused"] = true;
+    // faults only while one is active (the message stays small for fleets)
     const runtime::SessionControl& c = s.control();
-    j["faults"] = {{"gps_lost", c.gps_lost.load()},
-                   {"failed_motors", c.failed_motors.load()},
-                   {"noise_scale", c.noise_scale.load()},
-                   {"link_cut", c.link_cut_until_ns.load() > io::monotonic_now_ns()}};
+    const bool cut = c.link_cut_until_ns.load() > io::monotonic_now_ns();
+    if (c.gps_lost.load() || c.failed_motors.load() != 0 || c.noise_scale.load() != 1.0f || cut)
+      j["faults"] = {{"gps_lost", c.gps_lost.load()},
+                     {"failed_motors", c.failed_motors.load()},
+                     {"noise_scale", c.noise_scale.load()},
+                     {"link_cut", cut}};
     if (tel.heartbeats > 0) {
       j["telemetry"] = {{"armed", tel.armed},
                         {"mode", std::string(tel.mode.data())},
@@ -242,8 +250,6 @@ std::string ViewModel::state_json() {
                         {"gps_fix", tel.gps_fix},
                         {"satellites", tel.satellites},
                         {"last_text", std::string(tel.last_text.data())}};
-    } else {
-      j["telemetry"] = nullptr;
     }
     vehicles.push_back(j);
   }

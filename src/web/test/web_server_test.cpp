@@ -134,6 +134,21 @@ TEST(WebServer, WebSocketSendsTheSceneThenStatesAtTheConfiguredRate) {
   const json stats = json::parse(request(server.port(), http::verb::get, "/api/stats").body);
   ASSERT_EQ(stats["clients"].size(), 1u);
   EXPECT_GT(stats["clients"][0]["bytes_sent"].get<double>(), 1000.0);
+  // a second tab at the same time gets the scene and states too
+  websocket::stream<beast::tcp_stream> tab2(io);
+  beast::get_lowest_layer(tab2).connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), server.port()));
+  tab2.handshake("127.0.0.1", "/ws");
+  beast::flat_buffer b2;
+  tab2.read(b2);
+  EXPECT_EQ(json::parse(beast::buffers_to_string(b2.data()))["type"], "scene");
+  b2.consume(b2.size());
+  tab2.read(b2);
+  EXPECT_EQ(json::parse(beast::buffers_to_string(b2.data()))["type"], "state");
+  buf.consume(buf.size());
+  ws.read(buf);
+  EXPECT_EQ(json::parse(beast::buffers_to_string(buf.data()))["type"], "state");
+  EXPECT_EQ(json::parse(request(server.port(), http::verb::get, "/api/stats").body)["clients"].size(), 2u);
+  tab2.close(websocket::close_code::normal);
   ws.close(websocket::close_code::normal);
   server.stop();
 }

@@ -161,14 +161,15 @@ function onState(st) {
     const tr = rows[i];
     if (!tr) return;
     const t = v.telemetry;
+    const faults = v.faults || {};  // present only while a fault is active
     const armed = t ? t.armed : v.actuators_armed;
     const cell = tr.querySelector('.armed-cell');
     cell.textContent = armed ? 'ARMED' : 'disarmed';
     cell.className = 'armed-cell ' + (armed ? 'armed' : 'disarmed');
     tr.querySelector('.mode').textContent = t ? t.mode : '–';
-    tr.querySelector('.link').textContent = v.link + (v.faults.link_cut ? ' (cut)' : '');
+    tr.querySelector('.link').textContent = v.link + (faults.link_cut ? ' (cut)' : '');
     tr.querySelector('.bat').textContent = t && t.battery_pct >= 0 ? t.battery_pct + '%' : '–';
-    tr.querySelector('.gps').textContent = v.faults.gps_lost ? 'LOST' : t && t.gps_fix >= 0 ? `${t.gps_fix}D/${t.satellites}` : '–';
+    tr.querySelector('.gps').textContent = faults.gps_lost ? 'LOST' : t && t.gps_fix >= 0 ? `${t.gps_fix}D/${t.satellites}` : '–';
     tr.querySelector('.rtf').textContent = v.rtf.toFixed(2);
     // collisions: a marker where it happened
     if (impactsSeen[i] !== undefined && v.impacts > impactsSeen[i]) {
