@@ -154,7 +154,13 @@ gcs=$!
 
 if [ ${#web_args[@]} -gt 0 ]; then
   for _ in $(seq 50); do grep -q "live view at" "$out/core.log" && break; sleep 0.1; done
-  echo "demo: $(grep -o "live view at .*" "$out/core.log" | head -1)"
+  url=$(sed -n 's/.*live view at \(http[^ ]*\).*/\1/p' "$out/core.log" | head -1)
+  echo "demo: live view at $url"
+  # screenshots of the view in mid-flight (headless chromium), next to the other figures
+  if [ -n "$url" ] && [ -x /usr/bin/chromium ]; then
+    node test/node/web_snapshot.js --url "$url" --out "$out/web" --wait 25 > "$out/web_snapshot.log" 2>&1 &
+    pids+=("$!")
+  fi
 fi
 # progress while it flies: the autopilot's and the companion's events as they come
 shown_a=0
@@ -196,6 +202,7 @@ echo
 result=$?
 "$bin/hilsim" report "$out/timing" --out "$out/timing-figures" --warmup 100 > "$out/timing-report.txt" 2>&1
 echo "timing report (L_sim, T_sns, T_se): $out/timing-report.txt, figures in $out/timing-figures/"
+[ -f "$out/web/web-top.png" ] && echo "live view screenshots: $out/web/web-follow.png, $out/web/web-top.png"
 if [ "$gcs_status" -ne 0 ]; then
   echo "demo: FAILED — the ground station did not see the mission through (see $out/gcs.jsonl and $out/*.log)"
   exit 1
