@@ -147,7 +147,7 @@ const plotLsim = new uPlot(plotOpts('L_sim (µs, left) · T_sns (ms, right)', [
   { label: 'L_sim µs', stroke: '#4fc3f7', width: 1, scale: 'us' }, { label: 'T_sns ms', stroke: '#ffb74d', width: 1, scale: 'ms' }],
   [axis('us', 3), axis('ms', 1)], 160), [[], [], []], $('plot-lsim'));
 const plotRtf = new uPlot(plotOpts('real-time factor', [{ label: 'RTF', stroke: '#66bb6a', width: 1.5 }], [axis('y', 3)], 110), [[], []], $('plot-rtf'));
-let lastPlot = 0;
+let lastPlot = 0, lastTable = -1;
 
 // ---- state -----------------------------------------------------------------
 function onState(st) {
@@ -156,13 +156,15 @@ function onState(st) {
   $('clock').textContent = `sim ${st.sim_s.toFixed(1)} s · wall ${st.wall_s.toFixed(1)} s${st.paused ? ' · PAUSED' : ''}`;
   $('pause').textContent = st.paused ? 'resume' : 'pause';
   if (document.activeElement !== $('speed')) $('speed').value = st.speed;
-  const rows = document.querySelectorAll('#vehicles tbody tr');
+  // the table is text: 4 Hz is plenty, and a 100-row table redrawn at 30 Hz costs frames
+  const rows = st.wall_s - lastTable >= 0.25 ? document.querySelectorAll('#vehicles tbody tr') : [];
+  if (rows.length) lastTable = st.wall_s;
   st.vehicles.forEach((v, i) => {
     const tr = rows[i];
-    if (!tr) return;
     const t = v.telemetry;
     const faults = v.faults || {};  // present only while a fault is active
     const armed = t ? t.armed : v.actuators_armed;
+    if (tr) {
     const cell = tr.querySelector('.armed-cell');
     cell.textContent = armed ? 'ARMED' : 'disarmed';
     cell.className = 'armed-cell ' + (armed ? 'armed' : 'disarmed');
@@ -171,6 +173,7 @@ function onState(st) {
     tr.querySelector('.bat').textContent = t && t.battery_pct >= 0 ? t.battery_pct + '%' : '–';
     tr.querySelector('.gps').textContent = faults.gps_lost ? 'LOST' : t && t.gps_fix >= 0 ? `${t.gps_fix}D/${t.satellites}` : '–';
     tr.querySelector('.rtf').textContent = v.rtf.toFixed(2);
+    }
     // collisions: a marker where it happened
     if (impactsSeen[i] !== undefined && v.impacts > impactsSeen[i]) {
       const m = new THREE.Mesh(new THREE.SphereGeometry(0.35, 12, 8), new THREE.MeshBasicMaterial({ color: 0xff1744, transparent: true, opacity: 0.8 }));
