@@ -48,17 +48,14 @@ struct SessionControl {
 
 struct ViewSample {
   std::uint64_t sim_time_us = 0;
-  TimeNs wall_ns = 0;  // monotonic, when published
   float p_ned_m[3] = {0, 0, 0};
   float v_ned_m_s[3] = {0, 0, 0};
   float q_ned_body[4] = {1, 0, 0, 0};  // w x y z
   float motors[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // the held actuator commands, 0..1
   float wind_ned_m_s[3] = {0, 0, 0};
   bool armed = false;
-  bool on_ground = true;
   bool paused = false;  // held by a pause
   std::uint8_t link_state = 0;  // LinkState
-  std::uint64_t exchanges = 0;
   std::uint64_t impacts = 0;
   // last exchange: actuator received -> sensors sent (-1: none); when the speed cap
   // held the answer, from its release (the cap's wait is deliberate, not latency)

@@ -57,7 +57,6 @@ class TelemetryBoard {
   explicit TelemetryBoard(const std::vector<int>& sysids);
 
   void observe(const mavlink::Frame& frame, TimeNs now_ns);
-  std::size_t size() const { return sysids_.size(); }
   VehicleTelemetry read(std::size_t index) const { return entries_[index].read(); }
   bool pop_text(StatusTextEntry& out) { return texts_.try_pop(out); }
   std::uint64_t dropped_texts() const { return dropped_texts_; }

@@ -308,12 +308,15 @@ void VehicleSession::step_or_hold(TimeNs rx_ns) {
     return;
   }
   const double speed = control_.speed.load(std::memory_order_relaxed);
-  if (holding_ || speed != applied_speed_) {
+  const bool resumed = holding_;
+  if (resumed || speed != applied_speed_) {
     // resumed or a new cap: pace from here, not from before the pause
     holding_ = false;
     applied_speed_ = speed;
     wall_start_ns_ = io::monotonic_now_ns();
     sim_start_us_ = last_sensor_time_us_;
+    // the pause was not the autopilot's silence: the watchdog counts from the resume
+    if (resumed) last_answer_ns_ = wall_start_ns_;
   }
   if (speed > 0) {
     // real-time factor cap: do not run ahead of wall time * speed
@@ -330,10 +333,16 @@ void VehicleSession::step_or_hold(TimeNs rx_ns) {
       return;
     }
   }
+  paced_exchange_ = resumed;  // after a pause, L_sim counts from the release too
   exchange(rx_ns);
+  paced_exchange_ = false;
 }
 
 void VehicleSession::apply_controls() {
+  // a link cut that has run out is cleared, so the send paths stop reading the clock for it
+  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed);
+      until > 0 && !link_cut(io::monotonic_now_ns()))
+    control_.link_cut_until_ns.compare_exchange_strong(until, 0, std::memory_order_relaxed);
   const std::uint32_t motors = control_.failed_motors.load(std::memory_order_relaxed);
   if (motors != applied_motors_) {
     for (int i = 0; i < 32; ++i)
@@ -364,7 +373,6 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   const sim::KinematicSample& k = vehicle_->truth();
   ViewSample v;
   v.sim_time_us = last_sensor_time_us_;
-  v.wall_ns = io::monotonic_now_ns();
   for (int i = 0; i < 3; ++i) {
     v.p_ned_m[i] = static_cast<float>(k.state.p_ned_m(i));
     v.v_ned_m_s[i] = static_cast<float>(k.state.v_ned_m_s(i));
@@ -376,10 +384,8 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   v.q_ned_body[3] = static_cast<float>(k.state.q_ned_body.z());
   for (int i = 0; i < 8; ++i) v.motors[i] = static_cast<float>(held_.controls[static_cast<std::size_t>(i)]);
   v.armed = held_.armed;
-  v.on_ground = k.on_ground;
   v.paused = holding_;
   v.link_state = static_cast<std::uint8_t>(state_);
-  v.exchanges = stats_.exchanges;
   v.impacts = stats_.impacts;
   const TimeNs from = paced_exchange_ ? exchange_t0_ns_ : last_act_rx_ns_;
   v.l_sim_ns = last_act_rx_ns_ > 0 && sns_tx_ns >= from ? sns_tx_ns - from : -1;

@@ -232,7 +232,7 @@ class VehicleSession {
   TimeNs last_sns_tx_ns_ = 0;
   TimeNs last_act_rx_ns_ = 0;
   TimeNs exchange_t0_ns_ = 0;
-  bool paced_exchange_ = false;  // this exchange was released by the speed cap's timer
+  bool paced_exchange_ = false;  // this exchange was held (speed cap, pause) and released
   // synthetic environment (only with a world)
   void step_vehicle();
   bool world_ = false;

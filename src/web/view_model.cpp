@@ -17,11 +17,7 @@ namespace {
 
 using json = nlohmann::json;
 
-// NED -> ENU axes, and FRD -> FLU body axes (a half turn about x)
-const Mat3& enu_from_ned() {
-  static const Mat3 r = (Mat3() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished();
-  return r;
-}
+// FRD <-> FLU body axes (a half turn about x; NED <-> ENU is world::enu_from_ned)
 const Mat3& frd_from_flu() {
   static const Mat3 r = Vec3(1, -1, -1).asDiagonal().toDenseMatrix();
   return r;
@@ -50,7 +46,7 @@ json array_of(const A& a, double step) {
 
 // a body's pose as the page draws it: ENU position, world-from-FLU-body rotation
 Quat enu_flu_from_ned_frd(const Quat& q_ned_frd) {
-  return Quat(enu_from_ned() * q_ned_frd.normalized().toRotationMatrix() * frd_from_flu());
+  return Quat(world::enu_rotation_from_ned(q_ned_frd.normalized().toRotationMatrix()) * frd_from_flu());
 }
 
 json vehicle_shape(const std::string& model) {
@@ -222,9 +218,9 @@ std::string ViewModel::state_json() {
     for (int k = 0; k < n_motors; ++k) motors.push_back(round_to(v.motors[k], 1e-3));
     json j = {{"name", s.name()},
               {"sim_s", round_to(static_cast<double>(v.sim_time_us) * 1e-6, 1e-3)},
-              {"p", vec(enu_from_ned() * p_ned)},
+              {"p", vec(world::enu_from_ned(p_ned))},
               {"q", quat(enu_flu_from_ned_frd(q))},
-              {"v", vec(enu_from_ned() * v_ned, 1e-2)},
+              {"v", vec(world::enu_from_ned(v_ned), 1e-2)},
               {"motors", motors},
               {"link", runtime::to_string(static_cast<runtime::LinkState>(v.link_state))},
               {"actuators_armed", v.armed},
@@ -260,7 +256,7 @@ std::string ViewModel::state_json() {
       const world::PoseStamp p = w->object_pose(i, t_ns);
       // an object's MuJoCo body frame is FLU (world.cpp: ned_to_enu * R * flu_to_frd)
       objects.push_back(
-          {{"index", i}, {"p", vec(enu_from_ned() * p.p_ned_m)}, {"q", quat(enu_flu_from_ned_frd(p.q_ned_body))}});
+          {{"index", i}, {"p", vec(world::enu_from_ned(p.p_ned_m))}, {"q", quat(enu_flu_from_ned_frd(p.q_ned_body))}});
     }
   }
   runtime::StatusTextEntry e;

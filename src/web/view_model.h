@@ -42,9 +42,6 @@ class ViewModel {
 
   // the state now (JSON), with the newest STATUSTEXTs (numbered)
   std::string state_json();
-  const std::vector<TextRecord>& recent_texts() const { return texts_; }
-
-  runtime::FrameworkCore& core() { return core_; }
 
  private:
   runtime::FrameworkCore& core_;

@@ -298,6 +298,7 @@ struct WebServer::Impl {
                 {"state_hz", options.state_hz},
                 {"camera_hz", options.camera_hz},
                 {"state_bytes", latest_state ? latest_state->size() : 0},
+                {"status_texts_dropped", core.telemetry().dropped_texts()},
                 {"readonly", options.readonly}}
         .dump();
   }

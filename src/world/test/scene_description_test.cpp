@@ -4,18 +4,13 @@
 
 #include <string>
 
+#include "world/test/world_test_support.h"
+
 namespace hilsim::world {
 namespace {
 
-std::string world_file(const std::string& name) { return std::string(HILSIM_SOURCE_DIR) + "/worlds/" + name; }
-
-VehicleEntry x500_at(const std::string& name, const Vec3& p_ned) {
-  VehicleEntry v;
-  v.name = name;
-  v.shape = sim::load_collision_shape("x500");
-  v.initial.p_ned_m = p_ned;
-  return v;
-}
+using test_support::world_file;
+using test_support::x500_at;
 
 const SceneGeom* find(const SceneDescription& d, const std::string& name) {
   for (const SceneGeom& g : d.geoms)
