@@ -252,6 +252,10 @@ struct WebServer::Impl {
   }
 
   void broadcast_state() {
+    if (clients.empty()) {
+      latest_state.reset();  // nobody watching: /api/state builds its own when asked
+      return;
+    }
     latest_state = std::make_shared<const std::string>(view.state_json());
     for (auto it = clients.begin(); it != clients.end();) {
       if (auto c = it->second.lock()) {
