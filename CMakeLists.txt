@@ -85,7 +85,7 @@ install(FILES src/sim/model_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hil
 install(TARGETS hilsim_c_quadrotor LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hilsim)
 install(DIRECTORY models/presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/presets FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY airframes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/airframes FILES_MATCHING PATTERN "*.yaml")
-install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/scenarios FILES_MATCHING PATTERN "*.yaml" PATTERN "*.env" PATTERN "*.plan")
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/scenarios FILES_MATCHING PATTERN "*.yaml" PATTERN "*.env" PATTERN "*.plan" PATTERN "*.parm")
 install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/worlds FILES_MATCHING PATTERN "*.xml" PATTERN "*.png" PATTERN "*.obj" PATTERN "*.stl")
 install(FILES tools/plot_model_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/tools)
 install(FILES tools/report/hilsim_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/tools/report)

@@ -61,6 +61,15 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
                        PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
+# an unmodified ArduCopter SITL (HILSIM_ARDUPILOT_DIR, docs/autopilots/ardupilot.md) on the
+# JSON link: GUIDED takeoff to 5 m, 10 s hold within 0.5 m, land, disarm; skipped (77) without it
+if(HILSIM_BUILD_TESTS AND TARGET hilsim)
+  add_test(NAME ardupilot.copter_guided_takeoff_hold
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_sitl_test.sh ${PROJECT_BINARY_DIR} 4)
+  set_tests_properties(ardupilot.copter_guided_takeoff_hold PROPERTIES
+    LABELS ardupilot TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp9002)
+endif()
+
 # the live view in Debian's chromium (playwright-core): the page, the vehicle
 # where the simulation puts it, the GCS's armed/mode in the list, the camera
 # feed, WASD driving, the GPS-loss button, the control API's 4xx answers
