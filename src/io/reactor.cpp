@@ -23,11 +23,11 @@ timespec to_timespec(TimeNs t_ns) {
 
 }  // namespace
 
-// one timerfd; periodic (period_ns > 0) or one-shot
+// one timerfd; periodic (period_ns > 0), one-shot, or standby (one-shot, kept)
 class Reactor::Timer final : public Pollable {
  public:
-  Timer(Reactor& reactor, TimerId id, TimeNs period_ns, std::function<void()> callback)
-      : reactor_(reactor), id_(id), period_ns_(period_ns), callback_(std::move(callback)) {
+  Timer(Reactor& reactor, TimerId id, TimeNs period_ns, std::function<void()> callback, bool standby = false)
+      : reactor_(reactor), id_(id), period_ns_(period_ns), standby_(standby), callback_(std::move(callback)) {
     fd_ = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
     if (fd_ < 0) throw_errno("reactor timer", "timerfd_create", errno);
   }
@@ -44,6 +44,13 @@ class Reactor::Timer final : public Pollable {
       throw_errno("reactor timer", "timerfd_settime", errno);
   }
 
+  void disarm() {
+    itimerspec spec{};  // a zero it_value disarms
+    if (timerfd_settime(fd_, 0, &spec, nullptr) != 0) throw_errno("reactor timer", "timerfd_settime", errno);
+  }
+
+  bool standby() const { return standby_; }
+
   int fd() const override { return fd_; }
 
   void handle_read() override {
@@ -52,7 +59,7 @@ class Reactor::Timer final : public Pollable {
     if (expirations > 1) reactor_.timer_overruns_ += expirations - 1;
     // a one-shot timer is retired before its callback, which may then add or
     // cancel timers freely; this object lives until the end of the batch
-    if (period_ns_ == 0) reactor_.cancel_timer(id_);
+    if (period_ns_ == 0 && !standby_) reactor_.cancel_timer(id_);
     callback_();
   }
 
@@ -60,6 +67,7 @@ class Reactor::Timer final : public Pollable {
   Reactor& reactor_;
   TimerId id_;
   TimeNs period_ns_;
+  bool standby_;
   std::function<void()> callback_;
   int fd_ = -1;
 };
@@ -139,6 +147,28 @@ TimerId Reactor::add_timer_at(TimeNs first_ns, TimeNs period_ns, std::function<v
 
 TimerId Reactor::add_oneshot_timer(TimeNs delay_ns, std::function<void()> callback) {
   return add_timer_impl(now_ns() + (delay_ns > 0 ? delay_ns : 0), 0, std::move(callback));
+}
+
+TimerId Reactor::add_standby_timer(std::function<void()> callback) {
+  const TimerId id = next_timer_id_++;
+  auto timer = std::make_unique<Timer>(*this, id, 0, std::move(callback), true);
+  add(*timer);
+  timers_.emplace(id, std::move(timer));
+  return id;
+}
+
+bool Reactor::arm_timer_at(TimerId id, TimeNs deadline_ns) {
+  auto it = timers_.find(id);
+  if (it == timers_.end() || !it->second->standby()) return false;
+  it->second->arm(deadline_ns);
+  return true;
+}
+
+bool Reactor::disarm_timer(TimerId id) {
+  auto it = timers_.find(id);
+  if (it == timers_.end() || !it->second->standby()) return false;
+  it->second->disarm();
+  return true;
 }
 
 TimerId Reactor::add_timer_impl(TimeNs first_ns, TimeNs period_ns, std::function<void()> callback) {

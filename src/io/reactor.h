@@ -64,6 +64,15 @@ class Reactor {
   TimerId add_timer_at(TimeNs first_ns, TimeNs period_ns, std::function<void()> callback);
   // single expiry after delay_ns; the timer is gone after it fired
   TimerId add_oneshot_timer(TimeNs delay_ns, std::function<void()> callback);
+  // a one-shot timer that is kept: disarmed until arm_timer_at(), and
+  // disarmed again after each expiry, so a path that waits once per cycle
+  // (a speed cap) re-arms one timerfd instead of creating one per wait
+  TimerId add_standby_timer(std::function<void()> callback);
+  // arm a standby timer for absolute monotonic time deadline_ns (a deadline
+  // already past fires at the next dispatch); false when id is no standby timer
+  bool arm_timer_at(TimerId id, TimeNs deadline_ns);
+  // stop a standby timer from firing; false when id is no standby timer
+  bool disarm_timer(TimerId id);
   // false when id is unknown (already fired one-shot, cancelled, kNoTimer).
   // Safe from inside any callback, including the timer's own.
   bool cancel_timer(TimerId id);

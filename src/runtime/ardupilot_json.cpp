@@ -32,7 +32,7 @@ std::optional<ServoPacket> parse_servo_packet(const std::uint8_t* data, std::siz
   return p;
 }
 
-FrameDecision ArduPilotJsonLink::on_packet(const ServoPacket& packet) {
+FrameDecision ArduPilotJsonProtocol::on_packet(const ServoPacket& packet) {
   FrameDecision d;
   if (packet.frame_rate_hz == 0) {
     ++stats_.invalid;
@@ -59,7 +59,7 @@ FrameDecision ArduPilotJsonLink::on_packet(const ServoPacket& packet) {
   return d;
 }
 
-sim::ActuatorInput ArduPilotJsonLink::actuators_from_pwm(const ServoPacket& packet, int motor_count) {
+sim::ActuatorInput ArduPilotJsonProtocol::actuators_from_pwm(const ServoPacket& packet, int motor_count) {
   sim::ActuatorInput in;
   const int n = std::min({motor_count, packet.channels, sim::ActuatorInput::kMaxChannels});
   bool any = false;
@@ -73,7 +73,7 @@ sim::ActuatorInput ArduPilotJsonLink::actuators_from_pwm(const ServoPacket& pack
   return in;
 }
 
-std::size_t ArduPilotJsonLink::format_state(const JsonState& s, char* out, std::size_t capacity) {
+std::size_t ArduPilotJsonProtocol::format_state(const JsonState& s, char* out, std::size_t capacity) {
   int n = std::snprintf(out, capacity,
                         "{\"timestamp\":%.6f,\"imu\":{\"gyro\":[%.7g,%.7g,%.7g],\"accel_body\":[%.7g,%.7g,%.7g]},"
                         "\"position\":[%.6f,%.6f,%.6f],\"quaternion\":[%.9g,%.9g,%.9g,%.9g],"

@@ -63,7 +63,7 @@ struct JsonState {
   std::optional<double> airspeed_m_s;
 };
 
-class ArduPilotJsonLink {
+class ArduPilotJsonProtocol {
  public:
   struct Stats {
     std::uint64_t frames = 0, repeats = 0, restarts = 0, missed = 0, invalid = 0;

@@ -28,6 +28,7 @@ struct ActuatorCommand {
   sim::ActuatorInput input;  // controls as sent; armed from mode bit 128
   bool lockstep = false;  // flags bit 0 (set by PX4 SITL builds)
   std::uint8_t mode = 0;
+  double frame_dt_s = 0;  // sim time the autopilot asks for (ArduPilot's 1/frame_rate); 0: to the next IMU sample
 };
 
 // nullopt unless the frame is a HIL_ACTUATOR_CONTROLS

@@ -20,8 +20,8 @@ SyncMode parse_sync(const ConfigNode& node, const std::string& key, SyncMode fal
   return SyncMode::kSimulatorDriven;
 }
 
-AutopilotLink parse_link(const ConfigNode& node) {
-  AutopilotLink link;
+LinkConfig parse_link(const ConfigNode& node) {
+  LinkConfig link;
   if (!node.defined()) return link;
   node.expect_keys({"kind", "host", "port", "device", "baud", "rate_hz", "ground_truth", "timeout_s", "warmup_period_s",
                     "route_mavlink"});

@@ -39,7 +39,7 @@ struct Pose {
   double yaw_deg = 0;
 };
 
-struct AutopilotLink {
+struct LinkConfig {
   LinkKind kind = LinkKind::kPx4SitlTcp;
   std::string host = "127.0.0.1";
   int port = 0;  // 0 = the default for the kind and instance
@@ -66,7 +66,7 @@ struct VehicleConfig {
   std::string model = "x500";  // preset name or path
   Pose pose;
   std::optional<SyncMode> sync;  // overrides the scenario's
-  AutopilotLink link;
+  LinkConfig link;
   ConfigNode sensors;  // overrides, read by the sensor config loader
   ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
   std::vector<render::CameraConfig> cameras;  // render/camera_model.h (needs a world)

@@ -1,59 +1,54 @@
 #include "runtime/vehicle_session.h"
 
-#include <cstring>
-
-#include "mavlink/enums.h"
-
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 
 #include "io/clock.h"
-#include "io/serial.h"
-#include "io/tcp.h"
-#include "io/udp.h"
-#include "mavlink/encoder.h"
-#include "mavlink/messages.h"
-#include "sim/imu.h"
+#include "io/io_error.h"
 
 namespace hilsim::runtime {
 namespace {
 
 constexpr TimeNs kWatchdogPeriodNs = 50 * kNsPerMs;
+constexpr TimeNs kPausePollNs = 10 * kNsPerMs;
 constexpr int kMaxSubsteps = 100000;
 
-}  // namespace
-
-const char* to_string(LinkState s) {
-  switch (s) {
-    case LinkState::kWaiting:
-      return "waiting";
-    case LinkState::kFreeRunning:
-      return "free-running";
-    case LinkState::kLocked:
-      return "locked";
-    case LinkState::kStalled:
-      return "stalled";
-  }
-  return "?";
+TimeNs exchange_period_for(const VehicleConfig& config, const SessionOptions& options, const sim::Vehicle& v) {
+  // one exchange = sim steps until the IMU's next sample
+  const double imu_rate = v.sensor_suite().config().imu.rate_hz;
+  TimeNs p = period_ns(imu_rate > 0 ? imu_rate : v.sim_rate_hz());
+  // a board, and the simulator's own loop, send at the link's rate
+  if (config.link.kind == LinkKind::kPx4HitlSerial || options.sync == SyncMode::kSimulatorDriven)
+    p = std::max(p, period_ns(config.link.hitl_rate_hz));
+  return p;
 }
+
+LockstepConfig lockstep_config(const VehicleConfig& config, TimeNs exchange_period_ns) {
+  LockstepConfig c;
+  c.exchange_period_ns = exchange_period_ns;
+  c.stall_timeout_ns = s_to_ns(config.link.timeout_s);
+  c.warmup_period_ns = s_to_ns(config.link.warmup_period_s);
+  return c;
+}
+
+}  // namespace
 
 VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim::Vehicle> vehicle,
                                const SessionOptions& options)
     : config_(config),
       options_(options),
       vehicle_(std::move(vehicle)),
-      publisher_(static_cast<std::uint8_t>(config.sysid)),
+      link_(make_autopilot_link(config, vehicle_->model().actuator_count())),
       router_link_(config.name, 1024),
       timing_(options.timing_rows),
       truth_(options.truth_rows),
+      exchange_period_ns_(exchange_period_for(config, options, *vehicle_)),
+      lockstep_(lockstep_config(config, exchange_period_ns_)),
       world_messages_(static_cast<std::uint8_t>(config.sysid)) {
   if (options.timing_rows > 0) impacts_.reserve(4096);
-  // one exchange = sim steps until the IMU's next sample
-  const double imu_rate = vehicle_->sensor_suite().config().imu.rate_hz;
-  exchange_period_ns_ = period_ns(imu_rate > 0 ? imu_rate : vehicle_->sim_rate_hz());
-  if (config_.link.kind == LinkKind::kPx4HitlSerial || options_.sync == SyncMode::kSimulatorDriven)
-    exchange_period_ns_ = std::max(exchange_period_ns_, period_ns(config_.link.hitl_rate_hz));
   control_.speed.store(options_.speed);
   applied_speed_ = options_.speed;
   publish_view(0);  // viewers see the vehicle where it starts, before its first exchange
@@ -64,6 +59,11 @@ VehicleSession::~VehicleSession() {
     for (io::TimerId t : {free_run_timer_, watchdog_timer_, paced_timer_, pause_timer_})
       if (t != io::kNoTimer) reactor_->cancel_timer(t);
   }
+}
+
+TimeNs VehicleSession::now_ns() const {
+  // the reactor's clock; before bind() only the constructor runs, which reads none
+  return reactor_ ? reactor_->now_ns() : io::monotonic_now_ns();
 }
 
 void VehicleSession::log(const char* fmt, ...) const {
@@ -84,67 +84,41 @@ void VehicleSession::set_state(LinkState s, const char* why) {
 
 void VehicleSession::bind(io::Reactor& reactor) {
   reactor_ = &reactor;
-  const auto& l = config_.link;
-  const auto port = static_cast<std::uint16_t>(l.port);
-  auto receiver = [this](io::Endpoint&, const std::uint8_t* d, std::size_t n) {
-    on_bytes(d, n, io::monotonic_now_ns());
-  };
-  switch (l.kind) {
-    case LinkKind::kPx4SitlTcp: {
-      // one autopilot per vehicle: a second client (a stray PX4 or test
-      // program on the same port) is refused and counted, and never takes
-      // over or disturbs the vehicle the first one flies
-      io::EndpointConfig ec;
-      ec.tcp_max_clients = 1;
-      auto server = std::make_unique<io::TcpServerEndpoint>(reactor, config_.name + "-px4", l.host, port, ec);
-      bound_port_ = server->local_port();
-      server->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
-        if (ev == io::LinkEvent::kUp)
-          on_link_up();
-        else
-          on_link_down();
-      });
-      link_ = std::move(server);
-      break;
-    }
-    case LinkKind::kPx4SitlUdp:
-      link_ = std::make_unique<io::UdpClientEndpoint>(reactor, config_.name + "-px4", l.host, port);
-      break;
-    case LinkKind::kPx4HitlSerial:
-      link_ = std::make_unique<io::SerialEndpoint>(reactor, config_.name + "-hitl", l.device,
-                                                   static_cast<std::uint32_t>(l.baud));
-      // an unplugged board must not leave its last command on the motors; it is reopened with back-off
-      link_->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
-        if (ev == io::LinkEvent::kUp)
-          on_link_up();
-        else
-          on_link_down();
-      });
-      break;
-    case LinkKind::kArduPilotJson: {
-      auto server = std::make_unique<io::UdpServerEndpoint>(reactor, config_.name + "-ardupilot", l.host, port);
-      bound_port_ = server->local_port();
-      link_ = std::move(server);
-      link_->set_receiver([this](io::Endpoint&, const std::uint8_t* d, std::size_t n) {
-        on_servo_datagram(d, n, io::monotonic_now_ns());
-      });
-      break;
-    }
-    case LinkKind::kNone:
-      break;
-  }
-  if (link_ && l.kind != LinkKind::kArduPilotJson) link_->set_receiver(receiver);
   watchdog_timer_ = reactor.add_timer(kWatchdogPeriodNs, [this] { watchdog(reactor_->now_ns()); });
-  // links without a connection handshake are up at once
-  if (l.kind == LinkKind::kPx4SitlUdp || l.kind == LinkKind::kPx4HitlSerial || l.kind == LinkKind::kNone) on_link_up();
+  paced_timer_ = reactor.add_standby_timer([this] {
+    paced_waiting_ = false;
+    paced_exchange_ = true;  // the viewers' L_sim leaves the cap's deliberate wait out
+    exchange();
+    paced_exchange_ = false;
+  });
+  pause_timer_ = reactor.add_standby_timer([this] {
+    if (holding_) step_or_hold(held_rx_ns_);
+  });
+  if (!link_ && options_.sync == SyncMode::kLockstep) {
+    // no autopilot: the vehicle steps at real-time pace with its actuators at rest
+    ++stats_.connects;
+    lockstep_.link_up();
+    start_free_running(exchange_period_ns_);
+    set_state(LinkState::kFreeRunning, "no autopilot link");
+    return;
+  }
+  if (!link_) {
+    on_link_up();  // the simulator's loop drives it
+    return;
+  }
+  try {
+    link_->open(reactor, *this);
+  } catch (const std::exception& e) {
+    throw io::IoError("vehicle '" + config_.name + "': " + e.what());
+  }
 }
 
 void VehicleSession::note_refused_clients() {
-  // a second autopilot on this vehicle's port was turned away (tcp_max_clients 1)
+  // a second autopilot on this vehicle's port was turned away
   const std::uint64_t refused = link_ ? link_->stats().refused_clients : 0;
   if (refused > stats_.refused_clients) {
     log("refused %llu more autopilot connection(s) on port %d: the vehicle already has one",
-        static_cast<unsigned long long>(refused - stats_.refused_clients), bound_port_);
+        static_cast<unsigned long long>(refused - stats_.refused_clients), bound_port());
     stats_.refused_clients = refused;
   }
 }
@@ -154,20 +128,14 @@ void VehicleSession::on_link_up() {
   log("autopilot link up (%s, %s)", to_string(config_.link.kind), to_string(options_.sync));
   switch (options_.sync) {
     case SyncMode::kLockstep:
-      if (config_.link.kind == LinkKind::kNone) {
-        // no autopilot: the vehicle steps at real-time pace with its actuators at rest
-        start_free_running(exchange_period_ns_);
-        set_state(LinkState::kFreeRunning, "no autopilot link");
-        break;
-      }
-      // step freely until the first actuator message (PX4 waits for HIL_SENSOR to start);
-      // a relaxed warm-up pace lets even a slow autopilot answer the message it got
-      start_free_running(std::max(exchange_period_ns_, s_to_ns(config_.link.warmup_period_s)));
-      set_state(LinkState::kFreeRunning, "waiting for the first actuator message");
+      // step freely until the first actuator message (PX4 waits for HIL_SENSOR to start)
+      lockstep_.link_up();
+      start_free_running(lockstep_.free_run_period_ns());
+      set_state(lockstep_.state(), "waiting for the first actuator message");
       break;
     case SyncMode::kBoardDriven:
-      set_state(LinkState::kLocked, "board drives the steps");
-      exchange(0);  // the board needs one sensor message to start
+      set_state(LinkState::kLocked, "the autopilot drives the steps");
+      if (!link_ || !link_->autopilot_starts()) exchange();  // a board needs one sensor message to start
       break;
     case SyncMode::kSimulatorDriven:
       set_state(LinkState::kLocked, "simulator drives the steps");
@@ -178,8 +146,8 @@ void VehicleSession::on_link_up() {
 void VehicleSession::on_link_down() {
   ++stats_.disconnects;
   stop_free_running();
-  parser_.reset();
   held_ = sim::ActuatorInput{};  // a lost autopilot leaves the motors off
+  lockstep_.link_down();
   set_state(LinkState::kWaiting, "autopilot link down");
 }
 
@@ -195,7 +163,7 @@ void VehicleSession::start_free_running(TimeNs period) {
       return;
     }
     holding_ = false;
-    exchange(0);
+    exchange();
   });
 }
 
@@ -204,44 +172,23 @@ void VehicleSession::stop_free_running() {
   free_run_timer_ = io::kNoTimer;
 }
 
-void VehicleSession::watchdog(TimeNs now_ns) {
-  if (options_.sync != SyncMode::kLockstep || state_ != LinkState::kLocked) return;
-  const TimeNs timeout = s_to_ns(config_.link.timeout_s);
-  if (now_ns - last_answer_ns_ > timeout && paced_timer_ == io::kNoTimer && !holding_ && !finished()) {
-    ++stats_.stalls;
-    log("autopilot stalled: no HIL_ACTUATOR_CONTROLS for %.3f s; stepping at real-time pace until it answers",
-        config_.link.timeout_s);
-    set_state(LinkState::kStalled, "autopilot stalled");
-    start_free_running(exchange_period_ns_);
-  }
+void VehicleSession::watchdog(TimeNs now) {
+  if (options_.sync != SyncMode::kLockstep || finished()) return;
+  if (!lockstep_.check_stall(now, paced_waiting_ || holding_)) return;
+  ++stats_.stalls;
+  log("autopilot stalled: no HIL_ACTUATOR_CONTROLS for %.3f s; stepping at real-time pace until it answers",
+      config_.link.timeout_s);
+  set_state(lockstep_.state(), "autopilot stalled");
+  start_free_running(lockstep_.free_run_period_ns());
 }
 
-void VehicleSession::on_bytes(const std::uint8_t* data, std::size_t len, TimeNs rx_ns) {
-  if (link_cut(rx_ns)) {
-    ++stats_.cut_frames;
-    return;
-  }
-  parser_.feed(data, len, [&](const mavlink::Frame& f) { on_frame(f, rx_ns); });
+bool VehicleSession::accept_input(TimeNs rx_ns) {
+  if (!link_cut(rx_ns)) return true;
+  ++stats_.cut_frames;
+  return false;
 }
 
-void VehicleSession::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
-  if (auto cmd = decode_actuator_controls(f)) {
-    on_actuators(*cmd, rx_ns);
-    return;
-  }
-  mavlink::CommandLong c;
-  if (mavlink::unpack(f, c) && c.command == mavlink::MAV_CMD_SET_MESSAGE_INTERVAL &&
-      static_cast<std::uint32_t>(c.param1) == mavlink::HilStateQuaternion::kId) {
-    // PX4 asks the simulator for ground truth; it is not for the router
-    if (config_.link.send_ground_truth && c.param2 > 0) {
-      ground_truth_interval_us_ = static_cast<std::uint64_t>(c.param2);
-      log("ground truth (HIL_STATE_QUATERNION) every %llu us",
-          static_cast<unsigned long long>(ground_truth_interval_us_));
-    } else {
-      ground_truth_interval_us_ = 0;
-    }
-    return;
-  }
+void VehicleSession::on_autopilot_mavlink(const mavlink::Frame& f, TimeNs rx_ns) {
   if (!config_.link.route_mavlink) {
     ++stats_.not_routed;
     return;
@@ -249,40 +196,35 @@ void VehicleSession::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
   if (router_link_.post(f, rx_ns)) ++stats_.to_router;
 }
 
+void VehicleSession::on_autopilot_restart() { vehicle_->reset(); }
+
 void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
   ++stats_.actuators;
   held_ = cmd.input;
   if (finished()) return;
   switch (options_.sync) {
     case SyncMode::kLockstep: {
-      // locked: only the answer to the last sensor message steps; while free-running,
-      // any recent answer engages lockstep (a slow autopilot may lag one tick behind)
-      const std::uint64_t window_us = state_ == LinkState::kLocked ? 0 : 2 * ns_to_us(exchange_period_ns_);
-      if (cmd.time_usec > last_sensor_time_us_ || cmd.time_usec + window_us < last_sensor_time_us_) {
+      const AnswerVerdict v = lockstep_.on_answer(cmd.time_usec, rx_ns);
+      if (v == AnswerVerdict::kStale) {
         // answer to an earlier sensor message: hold it, don't step
         ++stats_.stale_actuators;
         return;
       }
-      if (state_ != LinkState::kLocked) {
+      if (v == AnswerVerdict::kEngaged || v == AnswerVerdict::kResumed) {
         stop_free_running();
-        const bool first = stats_.recoveries == 0 && stats_.stalls == 0;
-        if (!first) ++stats_.recoveries;
-        set_state(LinkState::kLocked,
-                  first ? "first actuator message: lockstep engaged" : "autopilot answered again: lockstep resumed");
-        wall_start_ns_ = rx_ns;
-        sim_start_us_ = last_sensor_time_us_;
+        if (v == AnswerVerdict::kResumed) ++stats_.recoveries;
+        set_state(lockstep_.state(), v == AnswerVerdict::kEngaged ? "first actuator message: lockstep engaged"
+                                                                  : "autopilot answered again: lockstep resumed");
       }
-      last_answer_ns_ = rx_ns;
       last_act_rx_ns_ = rx_ns;
       if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
       step_or_hold(rx_ns);
       break;
     }
     case SyncMode::kBoardDriven:
-      last_answer_ns_ = rx_ns;
       last_act_rx_ns_ = rx_ns;
       if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
-      exchange(rx_ns);
+      exchange(cmd.frame_dt_s);
       break;
     case SyncMode::kSimulatorDriven:
       break;  // held until the next tick
@@ -299,49 +241,37 @@ void VehicleSession::step_or_hold(TimeNs rx_ns) {
     if (!holding_) ++stats_.paused_holds;
     holding_ = true;
     held_rx_ns_ = rx_ns;
-    if (pause_timer_ == io::kNoTimer)
-      pause_timer_ = reactor_->add_oneshot_timer(10 * kNsPerMs, [this] {
-        pause_timer_ = io::kNoTimer;
-        if (holding_) step_or_hold(held_rx_ns_);
-      });
+    reactor_->arm_timer_at(pause_timer_, now_ns() + kPausePollNs);
     publish_view(last_sns_tx_ns_);  // viewers see the pause
     return;
   }
   const double speed = control_.speed.load(std::memory_order_relaxed);
   const bool resumed = holding_;
   if (resumed || speed != applied_speed_) {
-    // resumed or a new cap: pace from here, not from before the pause
+    // resumed or a new cap: pace from here, not from before the pause; the
+    // pause was not the autopilot's silence: the watchdog counts from the resume
     holding_ = false;
     applied_speed_ = speed;
-    wall_start_ns_ = io::monotonic_now_ns();
-    sim_start_us_ = last_sensor_time_us_;
-    // the pause was not the autopilot's silence: the watchdog counts from the resume
-    if (resumed) last_answer_ns_ = wall_start_ns_;
+    lockstep_.restart_pacing(now_ns(), resumed);
   }
   if (speed > 0) {
     // real-time factor cap: do not run ahead of wall time * speed
-    const double sim_elapsed_s = static_cast<double>(last_sensor_time_us_ - sim_start_us_) * 1e-6;
-    const TimeNs due = wall_start_ns_ + s_to_ns(sim_elapsed_s / speed);
-    const TimeNs now = io::monotonic_now_ns();
-    if (due > now + 20 * kNsPerUs) {
-      paced_timer_ = reactor_->add_oneshot_timer(due - now, [this, rx_ns] {
-        paced_timer_ = io::kNoTimer;
-        paced_exchange_ = true;  // the viewers' L_sim leaves the cap's deliberate wait out
-        exchange(rx_ns);
-        paced_exchange_ = false;
-      });
+    const TimeNs due = lockstep_.due_ns(speed);
+    if (due > now_ns() + 20 * kNsPerUs) {
+      paced_waiting_ = true;
+      paced_rx_ns_ = rx_ns;
+      reactor_->arm_timer_at(paced_timer_, due);
       return;
     }
   }
   paced_exchange_ = resumed;  // after a pause, L_sim counts from the release too
-  exchange(rx_ns);
+  exchange();
   paced_exchange_ = false;
 }
 
 void VehicleSession::apply_controls() {
   // a link cut that has run out is cleared, so the send paths stop reading the clock for it
-  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed);
-      until > 0 && !link_cut(io::monotonic_now_ns()))
+  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed); until > 0 && !link_cut(now_ns()))
     control_.link_cut_until_ns.compare_exchange_strong(until, 0, std::memory_order_relaxed);
   const std::uint32_t motors = control_.failed_motors.load(std::memory_order_relaxed);
   if (motors != applied_motors_) {
@@ -394,56 +324,46 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
 }
 
 void VehicleSession::on_tick(TimeNs /*now_ns*/) {
-  if (!finished()) exchange(0);
+  if (!finished()) exchange();
 }
 
-void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
+void VehicleSession::exchange(double frame_dt_s) {
   if (finished()) return;
   apply_controls();
-  const TimeNs t0 = io::monotonic_now_ns();
+  const TimeNs t0 = now_ns();
   exchange_t0_ns_ = t0;
-  // sub-steps until the IMU's next sample; gather what the sensors updated on the way
-  std::uint32_t fields = 0;
-  bool gps = false, range = false, flow = false;
+  // sub-steps until the IMU's next sample (or the autopilot's frame time);
+  // gather what the sensors updated on the way
+  const int frame_steps =
+      frame_dt_s > 0 ? std::max(1, static_cast<int>(std::lround(frame_dt_s * vehicle_->sim_rate_hz()))) : 0;
+  SensorExchange x;
+  x.vehicle = vehicle_.get();
   for (int i = 0; i < kMaxSubsteps; ++i) {
     step_vehicle();
     const sim::SensorOutputs& s = vehicle_->sensors();
-    fields |= s.updated;
-    gps = gps || s.gps_updated;
-    range = range || s.range_updated;
-    flow = flow || s.optical_flow_updated;
-    if (s.imu_updated()) break;
+    x.updated |= s.updated;
+    x.gps = x.gps || s.gps_updated;
+    x.range = x.range || s.range_updated;
+    x.flow = x.flow || s.optical_flow_updated;
+    if (frame_steps > 0 ? i + 1 >= frame_steps : s.imu_updated()) break;
   }
-  const TimeNs t1 = io::monotonic_now_ns();
-  const std::uint64_t time_usec = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
-  const sim::SensorOutputs& s = vehicle_->sensors();
-
-  if (gps) {
-    if (control_.gps_lost.load(std::memory_order_relaxed))
-      ++stats_.gps_dropped;
+  const TimeNs t1 = now_ns();
+  x.time_usec = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
+  x.unix_time_us = options_.start_unix_us + x.time_usec;
+  if (x.gps && control_.gps_lost.load(std::memory_order_relaxed)) {
+    x.gps = false;
+    ++stats_.gps_dropped;
+  }
+  if (link_) {
+    if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(t1))
+      ++stats_.cut_frames;
     else
-      send_frame(publisher_.hil_gps(s.gps, time_usec));
+      stats_.send_failures += static_cast<std::uint64_t>(link_->send_sensors(x));
   }
-  if (range) send_frame(publisher_.distance_sensor(s.range, time_usec));
-  if (flow) send_frame(publisher_.hil_optical_flow(s.optical_flow, time_usec));
-  if (ground_truth_interval_us_ > 0 && time_usec >= next_ground_truth_us_) {
-    const sim::KinematicSample& truth = vehicle_->truth();
-    const sim::EnvironmentSample& env = vehicle_->environment_sample();
-    send_frame(publisher_.hil_state_quaternion(truth, vehicle_->environment().geodesy(),
-                                               sim::specific_force_frd_m_s2(truth, env.gravity_ned_m_s2),
-                                               env.wind_ned_m_s, env.air_density_kg_m3, time_usec));
-    next_ground_truth_us_ = time_usec + ground_truth_interval_us_;
-  }
-  if (time_usec >= next_system_time_us_) {
-    send_frame(publisher_.system_time(options_.start_unix_us + time_usec, time_usec));
-    next_system_time_us_ = time_usec + 1000000;
-  }
-  const mavlink::Frame sensor = publisher_.hil_sensor(s, fields, time_usec);
-  send_frame(sensor);
-  const TimeNs t2 = io::monotonic_now_ns();
+  const TimeNs t2 = now_ns();
 
   if (TimingRecord* r = timing_.begin(exchange_k_)) {
-    r->sim_time_us = time_usec;
+    r->sim_time_us = x.time_usec;
     r->t_step_start_ns = t0;
     r->t_step_end_ns = t1;
     r->t_sns_tx_ns = t2;
@@ -451,7 +371,8 @@ void VehicleSession::exchange(TimeNs /*trigger_rx_ns*/) {
   }
   exchange_world_ns_ = 0;
   record_truth();
-  last_sensor_time_us_ = time_usec;
+  last_sensor_time_us_ = x.time_usec;
+  lockstep_.sensor_sent(x.time_usec);
   ++exchange_k_;
   ++stats_.exchanges;
   publish_view(t2);
@@ -489,7 +410,7 @@ void VehicleSession::post_to_router(const mavlink::Frame& f) {
     ++stats_.not_routed;
     return;
   }
-  if (router_link_.post(f, io::monotonic_now_ns())) ++stats_.world_messages;
+  if (router_link_.post(f, now_ns())) ++stats_.world_messages;
 }
 
 void VehicleSession::emit_world_sensors(const sim::RigidBodyState& x) {
@@ -548,7 +469,7 @@ void VehicleSession::note_collision(const world::CollisionEvent& ev) {
     r.obstacle = ev.obstacle;
     impacts_.push_back(r);  // within the reserved capacity: no allocation
     pending_impact_ = static_cast<int>(impacts_.size() - 1);
-    pending_impact_wall_ns_ = io::monotonic_now_ns();
+    pending_impact_wall_ns_ = now_ns();
   }
   // the ground station hears of a hit, at most once a second of sim time
   if (last_collision_text_ns_ < 0 || ev.sim_time_ns - last_collision_text_ns_ >= kNsPerS) {
@@ -566,7 +487,7 @@ void VehicleSession::emit_world_outputs(const world::WorldSensorsConfig& c, cons
     const mavlink::Frame f = world_messages_.range(static_cast<int>(i), c.ranges[i], o.ranges[i], t_us);
     post_to_router(f);
     // the autopilot's simulator interface takes DISTANCE_SENSOR too (PX4 collision prevention)
-    if (config_.link.kind != LinkKind::kArduPilotJson) send_frame(f);
+    if (link_ && link_->carries_mavlink()) send_to_autopilot(f);
   }
   if (o.lidar_updated) post_to_router(world_messages_.obstacle_distance(c.lidar, o, t_us));
   if (o.microphone_updated)
@@ -590,16 +511,16 @@ void VehicleSession::emit_world_outputs(const world::WorldSensorsConfig& c, cons
 
 void VehicleSession::step_vehicle() {
   if (remote_) {
-    note_reaction_applied(io::monotonic_now_ns());
+    note_reaction_applied(now_ns());
     vehicle_->step(held_, remote_->wrench());
-    const TimeNs t0 = io::monotonic_now_ns();
+    const TimeNs t0 = now_ns();
     const sim::RigidBodyState& st = vehicle_->truth().state;
     // lockstep waits for the world's answer to this pose: no wall-clock dependence
     remote_->exchange(vehicle_->time_ns(), st, options_.sync == SyncMode::kLockstep);
     if (remote_->contacts() > 0) ++stats_.contact_steps;
     for (int i = 0; i < remote_->event_count(); ++i) note_collision(remote_->event(i));
     if (remote_->sensors_updated()) emit_world_outputs(remote_sensors_, remote_->sensors());
-    const TimeNs dt_world = io::monotonic_now_ns() - t0;
+    const TimeNs dt_world = now_ns() - t0;
     stats_.world_ns += static_cast<std::uint64_t>(dt_world);
     exchange_world_ns_ += dt_world;
     return;
@@ -613,9 +534,9 @@ void VehicleSession::step_vehicle() {
       w.force_ned_n += external_.force_ned_n;
       w.torque_body_n_m += external_.torque_body_n_m;
     }
-    note_reaction_applied(io::monotonic_now_ns());
+    note_reaction_applied(now_ns());
     vehicle_->step(held_, w);
-    const TimeNs t0 = io::monotonic_now_ns();
+    const TimeNs t0 = now_ns();
     const sim::RigidBodyState& st = vehicle_->truth().state;
     const int n = coupling_->after_step(vehicle_->time_ns(), st);
     if (n > 0) ++stats_.contact_steps;
@@ -645,7 +566,7 @@ void VehicleSession::step_vehicle() {
       note_collision(ev);
     }
     if (world_sensors_->any()) emit_world_sensors(st);
-    const TimeNs dt_world = io::monotonic_now_ns() - t0;
+    const TimeNs dt_world = now_ns() - t0;
     stats_.world_ns += static_cast<std::uint64_t>(dt_world);
     exchange_world_ns_ += dt_world;
     if (camera_mavlink_ && config_.link.route_mavlink)
@@ -669,12 +590,12 @@ void VehicleSession::step_vehicle() {
   pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
 }
 
-void VehicleSession::send_frame(const mavlink::Frame& f) {
-  if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(io::monotonic_now_ns())) {
+void VehicleSession::send_to_autopilot(const mavlink::Frame& f) {
+  if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(now_ns())) {
     ++stats_.cut_frames;
     return;
   }
-  if (!link_ || !link_->send(f.data(), f.size())) ++stats_.send_failures;
+  if (!link_->send_mavlink(f)) ++stats_.send_failures;
 }
 
 void VehicleSession::drain_from_router() {
@@ -682,7 +603,7 @@ void VehicleSession::drain_from_router() {
   // HIL frames (sensors) always find room; the rest waits in the QueueLink
   constexpr std::size_t kRouterBacklogFrames = 32;
   // a cut link: frames wait in the QueueLink until it is back
-  const bool cut = control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(io::monotonic_now_ns());
+  const bool cut = control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(now_ns());
   while (const mavlink::Frame* f = router_link_.peek_outgoing()) {
     // commands to the vehicle's cameras are answered here, not passed to the autopilot
     if (camera_mavlink_ &&
@@ -693,76 +614,10 @@ void VehicleSession::drain_from_router() {
     }
     if (link_ && link_->tx_queue_depth() >= kRouterBacklogFrames) break;
     if (cut) break;
-    if (link_ && config_.link.kind != LinkKind::kArduPilotJson) link_->send(f->data(), f->size());
+    // a link without MAVLink (ArduPilot's JSON) drops them
+    if (link_) link_->send_mavlink(*f);
     router_link_.pop_outgoing();
     ++stats_.from_router;
-  }
-}
-
-void VehicleSession::on_servo_datagram(const std::uint8_t* data, std::size_t len, TimeNs rx_ns) {
-  if (link_cut(rx_ns)) {
-    ++stats_.cut_frames;
-    return;
-  }
-  const auto packet = parse_servo_packet(data, len);
-  if (!packet) {
-    ++stats_.invalid_packets;
-    return;
-  }
-  const FrameDecision d = ardupilot_.on_packet(*packet);
-  if (d.action == FrameAction::kInvalid) {
-    ++stats_.invalid_packets;
-    return;
-  }
-  ++stats_.actuators;
-  if (d.action == FrameAction::kRepeat) {
-    if (json_reply_len_ > 0) link_->send(reinterpret_cast<const std::uint8_t*>(json_reply_), json_reply_len_);
-    return;
-  }
-  if (d.action == FrameAction::kRestart) {
-    log("ArduPilot restarted (frame_count went back): vehicle reset");
-    vehicle_->reset();
-  }
-  if (state_ != LinkState::kLocked) {
-    ++stats_.connects;
-    set_state(LinkState::kLocked, "first servo packet");
-  }
-  if (finished()) return;
-  if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
-  held_ = ArduPilotJsonLink::actuators_from_pwm(*packet, vehicle_->model().actuator_count());
-  // honour frame_rate: step the physics by 1 / frame_rate per frame
-  const int substeps = std::max(1, static_cast<int>(std::lround(d.dt_s * vehicle_->sim_rate_hz())));
-  const TimeNs t0 = io::monotonic_now_ns();
-  for (int i = 0; i < substeps; ++i) step_vehicle();
-  const TimeNs t1 = io::monotonic_now_ns();
-  const sim::KinematicSample& truth = vehicle_->truth();
-  const sim::SensorOutputs& s = vehicle_->sensors();
-  JsonState js;
-  js.timestamp_s = ns_to_s(vehicle_->time_ns());
-  js.gyro_body_rad_s = s.imu.gyro_frd_rad_s;
-  js.accel_body_m_s2 = s.imu.accel_frd_m_s2;
-  js.p_ned_m = truth.state.p_ned_m;
-  js.q_ned_body = truth.state.q_ned_body;
-  js.v_ned_m_s = truth.state.v_ned_m_s;
-  if (vehicle_->sensor_suite().rangefinder() && s.range.valid) js.rangefinder_m = s.range.distance_m;
-  json_reply_len_ = ArduPilotJsonLink::format_state(js, json_reply_, sizeof json_reply_);
-  if (json_reply_len_ == 0 || !link_->send(reinterpret_cast<const std::uint8_t*>(json_reply_), json_reply_len_))
-    ++stats_.send_failures;
-  const TimeNs t2 = io::monotonic_now_ns();
-  if (TimingRecord* r = timing_.begin(exchange_k_)) {
-    r->sim_time_us = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
-    r->t_step_start_ns = t0;
-    r->t_step_end_ns = t1;
-    r->t_sns_tx_ns = t2;
-    r->world_ns = exchange_world_ns_;
-  }
-  exchange_world_ns_ = 0;
-  record_truth();
-  ++exchange_k_;
-  ++stats_.exchanges;
-  if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {
-    finished_.store(true, std::memory_order_release);
-    log("reached the scenario duration (%.3f s of sim time)", options_.duration_s);
   }
 }
 

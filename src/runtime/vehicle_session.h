@@ -1,36 +1,31 @@
 #pragma once
 // VehicleSession: one simulated vehicle joined to its control software.
-// It owns the sim::Vehicle, the autopilot link (an io endpoint on the
-// thread's reactor) and its protocol state, and it carries everything else
-// the autopilot says to the Data Router through a QueueLink.
-//
-// Link kinds (shared/reference/px4-interface.md):
-//   px4-sitl      TCP server on 4560+i; PX4 connects
-//   px4-sitl-udp  UDP to PX4's port (PX4 binds and answers the sender)
-//   px4-hitl      a board on a serial device
-//   ardupilot-json  UDP server on 9002+10i; servo packets in, JSON out
+// It owns the sim::Vehicle, the autopilot link (runtime/autopilot_link.h:
+// PX4's MAVLink HIL over TCP/UDP/serial, ArduPilot's JSON physics link) and
+// the synchronization with it, and it carries everything else the autopilot
+// says to the Data Router through a QueueLink.
 //
 // Synchronization (paper §4, Fig. 7):
 //   lockstep          sensor k out -> wait for the actuator answering k
-//                     (same time_usec) -> step -> sensor k+1. Before the
-//                     first actuator, and while the autopilot is stalled
-//                     (no answer within link.timeout_s), the vehicle steps
-//                     freely at real-time pace so neither side deadlocks;
-//                     lockstep resumes with the first matching answer.
+//                     (same time_usec) -> step -> sensor k+1; the state
+//                     machine, its stall watchdog and the speed cap are
+//                     runtime/lockstep_clock.h. Before the first answer and
+//                     while the autopilot is stalled the vehicle steps on a
+//                     timer so neither side deadlocks.
 //   board-driven      every actuator message triggers a step and the next
-//                     sensor message at once.
+//                     sensor message at once (a HITL board; ArduPilot's
+//                     frames, each 1/frame_rate of sim time).
 //   simulator-driven  on_tick() is called at the exchange period by the
 //                     owner's precise periodic loop; actuators are held
 //                     between updates (zero-order hold).
 // One exchange = the sim steps until the IMU produces a sample (sub-steps
-// = sim rate / IMU rate), then HIL_GPS, DISTANCE_SENSOR, HIL_OPTICAL_FLOW
-// (when updated), HIL_STATE_QUATERNION (when the autopilot asked for it
-// with SET_MESSAGE_INTERVAL, never in HITL), SYSTEM_TIME (1 Hz) and
-// HIL_SENSOR go out.
+// = sim rate / IMU rate), or the time the autopilot asked for; then the
+// link sends the exchange in its protocol.
 //
+// Clock: the reactor's (bind()); nothing reads another.
 // Thread safety: everything runs on the thread that owns the reactor given
-// to bind(), except the QueueLink's router side (the ground-station thread)
-// and stop requests (atomic).
+// to bind(), except the QueueLink's router side (the ground-station thread),
+// stats() and view() (atomics, a SeqLock) and control() (atomics).
 
 #include <atomic>
 #include <cstdint>
@@ -41,14 +36,12 @@
 #include "common/relaxed_counter.h"
 #include "common/seqlock.h"
 #include "common/spsc_queue.h"
-#include "io/endpoint.h"
 #include "io/reactor.h"
-#include "mavlink/parser.h"
 #include "router/queue_link.h"
-#include "runtime/ardupilot_json.h"
+#include "runtime/autopilot_link.h"
 #include "runtime/camera_mavlink.h"
 #include "runtime/camera_service.h"
-#include "runtime/hil_messages.h"
+#include "runtime/lockstep_clock.h"
 #include "runtime/remote_world.h"
 #include "runtime/scenario.h"
 #include "runtime/session_control.h"
@@ -61,9 +54,6 @@
 
 namespace hilsim::runtime {
 
-enum class LinkState { kWaiting, kFreeRunning, kLocked, kStalled };
-const char* to_string(LinkState);
-
 struct SessionOptions {
   SyncMode sync = SyncMode::kLockstep;
   double speed = 0;  // lockstep real-time factor cap (0: unlimited)
@@ -74,13 +64,11 @@ struct SessionOptions {
   bool quiet = false;  // no log lines (tests)
 };
 
-// Counters of one session. The session's thread writes them; any thread may
-// read them while it runs (relaxed atomics, common/relaxed_counter.h).
 // Counters of one session. The session thread writes them; any thread may
 // read them while it runs (relaxed atomics, common/relaxed_counter.h).
 struct SessionStats {
   RelaxedCounter exchanges;  // sensor messages sent
-  RelaxedCounter actuators;  // HIL_ACTUATOR_CONTROLS (or servo packets) received
+  RelaxedCounter actuators;  // actuator commands: HIL_ACTUATOR_CONTROLS, new ArduPilot frames
   RelaxedCounter stale_actuators;  // answers to an older sensor message (applied, no step)
   RelaxedCounter stalls, recoveries, connects, disconnects;
   RelaxedCounter to_router;  // frames handed to the Data Router
@@ -88,7 +76,7 @@ struct SessionStats {
   RelaxedCounter not_routed;  // other MAVLink on a link that is not routed (route_mavlink off)
   RelaxedCounter refused_clients;  // second autopilots turned away from the vehicle's TCP port
   RelaxedCounter send_failures;  // the link refused a sensor frame
-  RelaxedCounter invalid_packets;  // servo packets that did not parse
+  // (what the link itself counts — bad input, repeated frames — is in link()->stats())
   RelaxedCounter period_overruns;  // simulator-driven ticks that came late by > 1 period
   // the in-process world (src/world)
   RelaxedCounter contact_steps;  // steps that ended touching an obstacle
@@ -103,7 +91,7 @@ struct SessionStats {
   RelaxedCounter paused_holds;  // autopilot answers held by a pause
 };
 
-class VehicleSession {
+class VehicleSession final : private AutopilotLinkListener {
  public:
   VehicleSession(const VehicleConfig& config, std::unique_ptr<sim::Vehicle> vehicle, const SessionOptions& options);
   ~VehicleSession();
@@ -165,18 +153,25 @@ class VehicleSession {
   Mailbox<PoseReport>& pose_out() { return pose_out_; }
   Mailbox<sim::ExternalWrench>& reaction_in() { return reaction_in_; }
   // port the link listens on (after bind; for port 0 in tests)
-  std::uint16_t bound_port() const { return bound_port_; }
+  std::uint16_t bound_port() const { return link_ ? link_->bound_port() : 0; }
+  // the autopilot link (nullptr for `link: none`)
+  const AutopilotLink* link() const { return link_.get(); }
 
  private:
-  void on_bytes(const std::uint8_t* data, std::size_t len, TimeNs rx_ns);
-  void on_frame(const mavlink::Frame& frame, TimeNs rx_ns);
-  void on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns);
-  void on_servo_datagram(const std::uint8_t* data, std::size_t len, TimeNs rx_ns);
-  void on_link_up();
-  void on_link_down();
-  // step to the next IMU sample and send the sensor messages
-  void exchange(TimeNs trigger_rx_ns);
-  void send_frame(const mavlink::Frame& frame);
+  // AutopilotLinkListener
+  void on_link_up() override;
+  void on_link_down() override;
+  bool accept_input(TimeNs rx_ns) override;
+  void on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) override;
+  void on_autopilot_mavlink(const mavlink::Frame& frame, TimeNs rx_ns) override;
+  void on_autopilot_restart() override;
+  void link_log(const char* line) override { log("%s", line); }
+
+  TimeNs now_ns() const;
+  // step to the next IMU sample (or frame_dt_s of sim time) and send the exchange
+  void exchange(double frame_dt_s = 0);
+  // a MAVLink frame to the autopilot, unless the link is cut
+  void send_to_autopilot(const mavlink::Frame& frame);
   void start_free_running(TimeNs period_ns);
   void stop_free_running();
   void watchdog(TimeNs now_ns);
@@ -186,30 +181,25 @@ class VehicleSession {
   VehicleConfig config_;
   SessionOptions options_;
   std::unique_ptr<sim::Vehicle> vehicle_;
-  HilPublisher publisher_;
-  mavlink::Parser parser_;
-  ArduPilotJsonLink ardupilot_;
+  std::unique_ptr<AutopilotLink> link_;
   router::QueueLink router_link_;
   TimingLog timing_;
   TruthTrack truth_;
 
   io::Reactor* reactor_ = nullptr;
-  std::unique_ptr<io::Endpoint> link_;
-  std::uint16_t bound_port_ = 0;
   io::TimerId free_run_timer_ = io::kNoTimer;
   io::TimerId watchdog_timer_ = io::kNoTimer;
-  io::TimerId paced_timer_ = io::kNoTimer;
+  // standby timers, armed when needed: no timer is created per exchange
+  io::TimerId paced_timer_ = io::kNoTimer;  // the speed cap's wait
+  io::TimerId pause_timer_ = io::kNoTimer;  // polls a pause for its release
+  bool paced_waiting_ = false;
+  TimeNs paced_rx_ns_ = 0;
 
-  LinkState state_ = LinkState::kWaiting;
+  TimeNs exchange_period_ns_ = 0;
+  LockstepClock lockstep_;
+  LinkState state_ = LinkState::kWaiting;  // published; the lockstep clock's in lockstep
   sim::ActuatorInput held_;  // zero-order hold of the last command
   std::uint64_t last_sensor_time_us_ = 0;
-  TimeNs last_answer_ns_ = 0;  // last exchange triggered by the autopilot
-  TimeNs exchange_period_ns_ = 0;
-  TimeNs wall_start_ns_ = 0;  // lockstep speed cap reference
-  std::uint64_t sim_start_us_ = 0;
-  std::uint64_t ground_truth_interval_us_ = 0;  // 0: not requested
-  std::uint64_t next_ground_truth_us_ = 0;
-  std::uint64_t next_system_time_us_ = 0;
   std::uint64_t exchange_k_ = 0;
   std::atomic<bool> finished_{false};
   SessionStats stats_;
@@ -224,7 +214,6 @@ class VehicleSession {
   void publish_view(TimeNs sns_tx_ns);
   bool holding_ = false;
   TimeNs held_rx_ns_ = 0;
-  io::TimerId pause_timer_ = io::kNoTimer;
   double applied_speed_ = 0;
   std::uint32_t applied_motors_ = 0;
   float applied_noise_ = 1.0f;
@@ -261,9 +250,6 @@ class VehicleSession {
   world::WorldSensorsConfig remote_sensors_;
   void post_to_router(const mavlink::Frame& f);
   SpscQueue<world::CollisionEvent> collision_events_{256};
-  // ArduPilot: the last JSON reply, re-sent for a repeated frame
-  char json_reply_[1024]{};
-  std::size_t json_reply_len_ = 0;
 };
 
 }  // namespace hilsim::runtime

@@ -198,6 +198,44 @@ TEST(Reactor, OneShotFiresOnceAndCancelWorksFromCallbacks) {
   EXPECT_EQ(reactor.timer_count(), 0u);
 }
 
+TEST(Reactor, StandbyTimerFiresOncePerArmAndIsKept) {
+  Reactor reactor;
+  int fired = 0;
+  TimerId t = kNoTimer;
+  t = reactor.add_standby_timer([&] {
+    ++fired;
+    if (fired < 3) {
+      EXPECT_TRUE(reactor.arm_timer_at(t, reactor.now_ns() + kNsPerMs));  // re-armed from its own callback
+    }
+  });
+  EXPECT_EQ(reactor.timer_count(), 1u);
+  // disarmed until armed: nothing fires
+  for (int i = 0; i < 3; ++i) reactor.run_once(5);
+  EXPECT_EQ(fired, 0);
+  ASSERT_TRUE(reactor.arm_timer_at(t, reactor.now_ns() + kNsPerMs));
+  const TimeNs until = monotonic_now_ns() + 40 * kNsPerMs;
+  while (monotonic_now_ns() < until) reactor.run_once(5);
+  EXPECT_EQ(fired, 3);  // once per arm, never periodic
+  EXPECT_EQ(reactor.timer_count(), 1u);  // still there, one timerfd for every wait
+  // a disarmed timer does not fire
+  ASSERT_TRUE(reactor.arm_timer_at(t, reactor.now_ns() + 5 * kNsPerMs));
+  ASSERT_TRUE(reactor.disarm_timer(t));
+  const TimeNs until2 = monotonic_now_ns() + 20 * kNsPerMs;
+  while (monotonic_now_ns() < until2) reactor.run_once(5);
+  EXPECT_EQ(fired, 3);
+  // a deadline in the past fires at the next dispatch
+  ASSERT_TRUE(reactor.arm_timer_at(t, reactor.now_ns() - kNsPerMs));
+  reactor.run_once(50);
+  EXPECT_EQ(fired, 4);
+  // only standby timers can be armed
+  const TimerId periodic = reactor.add_timer(kNsPerS, [] {});
+  EXPECT_FALSE(reactor.arm_timer_at(periodic, reactor.now_ns()));
+  EXPECT_FALSE(reactor.disarm_timer(periodic));
+  EXPECT_FALSE(reactor.arm_timer_at(kNoTimer, reactor.now_ns()));
+  EXPECT_TRUE(reactor.cancel_timer(t));
+  EXPECT_FALSE(reactor.arm_timer_at(t, reactor.now_ns()));
+}
+
 TEST(Reactor, TimerCallbackMayAddTimers) {
   Reactor reactor;
   int chain = 0;

@@ -29,7 +29,7 @@ TEST(ArduPilotJson, ParsesServoPackets) {
   EXPECT_EQ(p->frame_rate_hz, 1200);
   EXPECT_EQ(p->frame_count, 77u);
   EXPECT_EQ(p->pwm[1], 1500);
-  const auto in = ArduPilotJsonLink::actuators_from_pwm(*p, 4);
+  const auto in = ArduPilotJsonProtocol::actuators_from_pwm(*p, 4);
   EXPECT_DOUBLE_EQ(in.controls[0], 0.0);
   EXPECT_DOUBLE_EQ(in.controls[1], 0.5);
   EXPECT_DOUBLE_EQ(in.controls[2], 1.0);
@@ -50,7 +50,7 @@ TEST(ArduPilotJson, RejectsWrongMagicOrSize) {
 }
 
 TEST(ArduPilotJson, FrameCountRepeatGapAndRestart) {
-  ArduPilotJsonLink link;
+  ArduPilotJsonProtocol link;
   ServoPacket p;
   p.frame_rate_hz = 1200;
   p.frame_count = 10;
@@ -77,7 +77,7 @@ TEST(ArduPilotJson, ReplyIsCompactJsonWithTheDocumentedKeys) {
   s.p_ned_m = Vec3(1, 2, -3);
   s.rangefinder_m = 3.0;
   char buf[512];
-  const std::size_t n = ArduPilotJsonLink::format_state(s, buf, sizeof buf);
+  const std::size_t n = ArduPilotJsonProtocol::format_state(s, buf, sizeof buf);
   ASSERT_GT(n, 0u);
   const std::string line(buf, n);
   EXPECT_EQ(line.back(), '\n');
@@ -86,7 +86,7 @@ TEST(ArduPilotJson, ReplyIsCompactJsonWithTheDocumentedKeys) {
        {"\"timestamp\":1.5", "\"gyro\":[", "\"accel_body\":[0,0,-9.80665]",
         "\"position\":[1.000000,2.000000,-3.000000]", "\"quaternion\":[1,0,0,0]", "\"velocity\":[", "\"rng_1\":3.0000"})
     EXPECT_NE(line.find(key), std::string::npos) << key << " in " << line;
-  EXPECT_EQ(ArduPilotJsonLink::format_state(s, buf, 20), 0u);  // too small: nothing half-written is sent
+  EXPECT_EQ(ArduPilotJsonProtocol::format_state(s, buf, 20), 0u);  // too small: nothing half-written is sent
 }
 
 }  // namespace

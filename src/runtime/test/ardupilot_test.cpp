@@ -136,7 +136,7 @@ TEST(ArduPilotJson, OneCompactReplyPerFrameAdvancingByTheFramePeriod) {
   c.stop();
   EXPECT_EQ(c.session().stats().exchanges, static_cast<std::uint64_t>(kFrames));
   EXPECT_EQ(c.session().stats().actuators, static_cast<std::uint64_t>(kFrames));
-  EXPECT_EQ(c.session().stats().invalid_packets, 0u);
+  EXPECT_EQ(c.session().link()->stats().invalid_packets, 0u);
 }
 
 TEST(ArduPilotJson, RepeatedFrameGetsTheSameReplyWithoutStepping) {
@@ -157,7 +157,8 @@ TEST(ArduPilotJson, RepeatedFrameGetsTheSameReplyWithoutStepping) {
   EXPECT_TRUE(sitl.receive(100).empty());
   c.stop();
   EXPECT_EQ(c.session().stats().exchanges, 51u);
-  EXPECT_EQ(c.session().stats().actuators, 53u);
+  EXPECT_EQ(c.session().stats().actuators, 51u);  // commands; the repeats were the link's to answer
+  EXPECT_EQ(c.session().link()->stats().repeated_frames, 2u);
 }
 
 TEST(ArduPilotJson, FrameCountGoingBackResetsTheVehicle) {
