@@ -101,6 +101,10 @@ if(HILSIM_BUILD_TESTS)
   add_test(NAME layers.include_across_fails
            COMMAND ${PROJECT_SOURCE_DIR}/tools/check_include_roots.sh ${CMAKE_CXX_COMPILER} ${PROJECT_BINARY_DIR})
   set_tests_properties(layers.match_docs layers.include_across_fails PROPERTIES LABELS layers)
+  add_test(NAME docs.autopilot_parameters
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/check_parameters_doc.sh $<TARGET_FILE:hilsim-autopilot>
+                   ${PROJECT_SOURCE_DIR}/docs/autopilot-parameters.md)
+  set_tests_properties(docs.autopilot_parameters PROPERTIES LABELS docs)
   add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(format.clang_format PROPERTIES LABELS format TIMEOUT 120)
   add_test(NAME install.runs_from_a_moved_prefix

@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "autopilot/autopilot_node.h"
+#include "autopilot/parameter_table.h"
 
 namespace {
 
@@ -26,6 +27,10 @@ int main(int argc, char** argv) {
     options = hilsim::autopilot::parse_node_options(argc, argv, &help);
     if (help) {
       std::fputs(hilsim::autopilot::node_usage().c_str(), stdout);
+      return 0;
+    }
+    if (options.parameters_md) {
+      std::fputs(hilsim::autopilot::parameter_table_markdown().c_str(), stdout);
       return 0;
     }
     if (options.list_airframes) {

@@ -6,6 +6,7 @@
 # hilsim::autopilot).
 set(AUTOPILOT_SOURCES
   parameters.cpp
+  parameter_table.cpp
   airframe.cpp
   mixer.cpp
   estimator.cpp
@@ -16,9 +17,14 @@ set(AUTOPILOT_SOURCES
   landing_detector.cpp
   mission_executor.cpp
   precision_landing.cpp
+  flight_types.cpp
+  control_cascade.cpp
+  navigator.cpp
+  commander.cpp
   flight_controller.cpp)
 set(AUTOPILOT_TESTS
   test/parameters_test.cpp
+  test/parameter_table_test.cpp
   test/airframe_test.cpp
   test/mixer_test.cpp
   test/estimator_test.cpp
@@ -29,6 +35,9 @@ set(AUTOPILOT_TESTS
   test/landing_detector_test.cpp
   test/mission_executor_test.cpp
   test/precision_landing_test.cpp
+  test/control_cascade_test.cpp
+  test/navigator_test.cpp
+  test/commander_test.cpp
   test/flight_controller_test.cpp
   test/flight_test.cpp)
 set(AUTOPILOT_TEST_DEPS "")

@@ -164,6 +164,7 @@ std::string node_usage() {
          "  --cpu-cap PCT         give the control loop PCT % of a CPU: hold each output back by\n"
          "                        compute_time * (100/PCT - 1), emulating a slower board\n"
          "  --list-airframes      print the airframes found (SYS_AUTOSTART, name, file) and exit\n"
+         "  --parameters-md       print the parameter table (docs/autopilot-parameters.md) and exit\n"
          "  --quiet               no state-change lines on stderr\n";
 }
 
@@ -181,6 +182,8 @@ NodeOptions parse_node_options(int argc, const char* const* argv, bool* help) {
       if (help) *help = true;
     } else if (arg == "--list-airframes") {
       o.list_airframes = true;
+    } else if (arg == "--parameters-md") {
+      o.parameters_md = true;
     } else if (arg == "-i" || arg == "--instance") {
       o.instance = parse_int(arg, value(), 0, 253);
     } else if (arg == "--sysid") {
@@ -291,26 +294,21 @@ void AutopilotNode::save_parameters() {
 void AutopilotNode::open_links() {
   // the simulator link: a router may bring ground stations over it as well
   const LinkProfile hil_profile = options_.mode == HilMode::kHitl ? LinkProfile::kGcs : LinkProfile::kSimulator;
-  hil_io_.name = "hil";
-  hil_io_.service_link = services_.add_link("hil", hil_profile);
-  hil_io_.endpoint = open_endpoint(reactor_, "hil", options_.hil, -1);
-  if (options_.gcs != "none") {
-    gcs_io_.name = "gcs";
-    gcs_io_.service_link = services_.add_link("gcs", LinkProfile::kGcs);
-    gcs_io_.endpoint = open_endpoint(reactor_, "gcs", options_.gcs, options_.gcs_local_port);
-  }
-  if (options_.offboard != "none") {
-    offboard_io_.name = "offboard";
-    offboard_io_.service_link = services_.add_link("offboard", LinkProfile::kOnboard);
-    offboard_io_.endpoint = open_endpoint(reactor_, "offboard", options_.offboard, options_.offboard_local_port);
-  }
-  for (LinkIo* l : {&hil_io_, &gcs_io_, &offboard_io_}) {
-    if (!l->endpoint) continue;
-    l->endpoint->set_receiver(
-        [this, l](io::Endpoint&, const std::uint8_t* data, std::size_t len) { on_bytes(*l, data, len); });
-    log("link " + l->name + ": " + l->endpoint->description());
-  }
-  hil_io_.endpoint->set_link_handler([this](io::Endpoint&, io::LinkEvent event) {
+  // each link: an endpoint read as MAVLink frames (router/mavlink_endpoint.h)
+  auto open_link = [this](LinkIo& l, const char* name, LinkProfile profile, const std::string& spec, int local_port) {
+    l.name = name;
+    l.service_link = services_.add_link(name, profile);
+    l.link = std::make_unique<router::MavlinkEndpoint>(
+        reactor_, open_endpoint(reactor_, name, spec, local_port),
+        [this, &l](const mavlink::Frame& f, TimeNs t_rx_ns) { on_frame(l, f, t_rx_ns); });
+    l.link->set_after_read([this] { flush_all(); });  // what a read's frames queued goes out together
+    log("link " + l.name + ": " + l.link->endpoint().description());
+  };
+  open_link(hil_io_, "hil", hil_profile, options_.hil, -1);
+  if (options_.gcs != "none") open_link(gcs_io_, "gcs", LinkProfile::kGcs, options_.gcs, options_.gcs_local_port);
+  if (options_.offboard != "none")
+    open_link(offboard_io_, "offboard", LinkProfile::kOnboard, options_.offboard, options_.offboard_local_port);
+  hil_io_.link->set_link_handler([this](io::Endpoint&, io::LinkEvent event) {
     if (event == io::LinkEvent::kUp) {
       log("simulator link up");
       hil_.on_connect(services_.outbox(hil_io_.service_link));
@@ -320,23 +318,19 @@ void AutopilotNode::open_links() {
     }
   });
   // links that are up from the start (UDP, serial) never report kUp
-  if (hil_io_.endpoint->connected()) {
+  if (hil_io_.link->endpoint().connected()) {
     hil_.on_connect(services_.outbox(hil_io_.service_link));
     flush(hil_io_);
   }
   if (options_.mode != HilMode::kLockstep) reactor_.add_timer(period_ns_, [this] { timer_tick(); });
 }
 
-void AutopilotNode::on_bytes(LinkIo& link, const std::uint8_t* data, std::size_t len) {
-  const TimeNs t_rx_ns = probe_ ? probe_->now_ns() : io::monotonic_now_ns();
-  link.parser.feed(data, len, [&](const mavlink::Frame& frame) {
-    if (&link == &hil_io_) {
-      on_hil_frame(frame, t_rx_ns);
-    } else {
-      services_.handle(link.service_link, frame, now_us());
-    }
-  });
-  flush_all();
+void AutopilotNode::on_frame(LinkIo& link, const mavlink::Frame& frame, TimeNs t_rx_ns) {
+  if (&link == &hil_io_) {
+    on_hil_frame(frame, t_rx_ns);
+  } else {
+    services_.handle(link.service_link, frame, now_us());
+  }
 }
 
 void AutopilotNode::on_hil_frame(const mavlink::Frame& frame, TimeNs t_rx_ns) {
@@ -383,9 +377,9 @@ void AutopilotNode::timer_tick() {
 }
 
 void AutopilotNode::flush(LinkIo& link) {
-  if (!link.endpoint) return;
+  if (!link.link) return;
   LinkOutbox& out = services_.outbox(link.service_link);
-  for (const mavlink::Frame& f : out.frames()) link.endpoint->send(f.data(), f.size());
+  for (const mavlink::Frame& f : out.frames()) link.link->send(f);
   out.clear();
 }
 

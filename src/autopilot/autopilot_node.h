@@ -45,7 +45,7 @@
 #include "autopilot/timing_probe.h"
 #include "io/endpoint.h"
 #include "io/reactor.h"
-#include "mavlink/parser.h"
+#include "router/mavlink_endpoint.h"
 
 namespace hilsim::autopilot {
 
@@ -67,6 +67,7 @@ struct NodeOptions {
   double rate_hz = 250.0;  // control loop rate outside lockstep
   bool quiet = false;  // no state-change log lines
   bool list_airframes = false;  // --list-airframes: print them and exit
+  bool parameters_md = false;  // --parameters-md: print the parameter table as Markdown and exit
 };
 
 // "ID  NAME  FILE" for every airframe file in the search path, one a line;
@@ -103,14 +104,13 @@ class AutopilotNode {
 
  private:
   struct LinkIo {
-    std::unique_ptr<io::Endpoint> endpoint;
-    mavlink::Parser parser;
+    std::unique_ptr<router::MavlinkEndpoint> link;
     int service_link = -1;
     std::string name;
   };
 
   void open_links();
-  void on_bytes(LinkIo& link, const std::uint8_t* data, std::size_t len);
+  void on_frame(LinkIo& link, const mavlink::Frame& frame, TimeNs t_rx_ns);
   void on_hil_frame(const mavlink::Frame& frame, TimeNs t_rx_ns);
   void control_cycle(std::uint64_t t_us, TimeNs t_sns_ns, TimeNs t_start_ns);
   void timer_tick();

@@ -29,4 +29,4 @@ cmake_language(DEFER CALL target_link_libraries hilsim_autopilot PUBLIC hilsim::
 
 hilsim_library(autopilot_node
   SOURCES timing_probe.cpp cpu_cap.cpp autopilot_node.cpp
-  DEPS hilsim::autopilot hilsim::mavlink hilsim::io)
+  DEPS hilsim::autopilot hilsim::router hilsim::mavlink hilsim::io)

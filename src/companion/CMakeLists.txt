@@ -16,7 +16,7 @@ hilsim_library(companion
   PRIVATE_DEPS hilsim_opencv)
 hilsim_library(companion_node
   SOURCES companion_node.cpp
-  DEPS hilsim::companion hilsim::camera_client hilsim::io hilsim::mavlink
+  DEPS hilsim::companion hilsim::camera_client hilsim::io hilsim::mavlink hilsim::router
   PRIVATE_DEPS hilsim_opencv ${HILSIM_OPENCV_IMGCODECS})
 set(COMPANION_TESTS test/target_geometry_test.cpp test/landing_guidance_test.cpp test/vehicle_link_test.cpp)
 if(TARGET hilsim_render)

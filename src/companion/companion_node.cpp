@@ -24,7 +24,7 @@
 #include "io/reactor.h"
 #include "mavlink/enums.h"
 #include "mavlink/messages.h"
-#include "mavlink/parser.h"
+#include "router/mavlink_endpoint.h"
 #include "math/rotation.h"
 
 namespace hilsim::companion {
@@ -114,10 +114,8 @@ class Companion {
   explicit Companion(const CompanionOptions& o) : o_(o), source_(o.camera), guidance_(o.guidance), link_(191) {
     io::EndpointSpec spec = io::parse_endpoint_spec(o.mavlink);
     spec.name = "vehicle";
-    endpoint_ = io::make_endpoint(reactor_, spec);
-    endpoint_->set_receiver([this](io::Endpoint&, const std::uint8_t* data, std::size_t len) {
-      parser_.feed(data, len, [this](const mavlink::Frame& f) { on_frame(f); });
-    });
+    vehicle_ = std::make_unique<router::MavlinkEndpoint>(reactor_, io::make_endpoint(reactor_, spec),
+                                                         [this](const mavlink::Frame& f, TimeNs) { on_frame(f); });
     if (!o.log_path.empty()) {
       log_ = std::fopen(o.log_path.c_str(), "w");
       if (!log_) throw std::runtime_error("--log: cannot create '" + o.log_path + "'");
@@ -134,7 +132,7 @@ class Companion {
 
   int run() {
     say("companion: camera %s, MAVLink %s, guidance %s, pad radius %.2f m%s", source_.spec().c_str(),
-        endpoint_->description().c_str(), to_string(o_.guidance.method), o_.pad_radius_m,
+        vehicle_->endpoint().description().c_str(), to_string(o_.guidance.method), o_.pad_radius_m,
         o_.cpu_cap < 1.0 ? (", CPU cap " + std::to_string(o_.cpu_cap)).c_str() : "");
     reactor_.add_timer(2 * kNsPerMs, [this] { poll_frames(); });
     reactor_.add_timer(50 * kNsPerMs, [this] { guide(); });
@@ -155,7 +153,7 @@ class Companion {
     std::fprintf(stderr, fmt, a...);
     std::fputc('\n', stderr);
   }
-  void send(const mavlink::Frame& f) { endpoint_->send(f.data(), f.size()); }
+  void send(const mavlink::Frame& f) { vehicle_->send(f); }
 
   void on_frame(const mavlink::Frame& f) {
     const bool was_heard = link_.telemetry().heard;
@@ -322,8 +320,7 @@ class Companion {
 
   const CompanionOptions& o_;
   io::Reactor reactor_;
-  std::unique_ptr<io::Endpoint> endpoint_;
-  mavlink::Parser parser_;
+  std::unique_ptr<router::MavlinkEndpoint> vehicle_;  // the vehicle's MAVLink stream
   FrameSource source_;
   PadDetector detector_;
   LandingGuidance guidance_;

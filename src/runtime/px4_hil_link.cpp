@@ -16,18 +16,10 @@ Px4HilLink::Px4HilLink(const VehicleConfig& config)
     : config_(config), name_(config.name), publisher_(static_cast<std::uint8_t>(config.sysid)) {}
 
 void Px4HilLink::open(io::Reactor& reactor, AutopilotLinkListener& listener) {
-  reactor_ = &reactor;
   listener_ = &listener;
   const LinkConfig& l = config_.link;
   const auto port = static_cast<std::uint16_t>(l.port);
-  auto link_events = [this](io::Endpoint&, io::LinkEvent ev) {
-    if (ev == io::LinkEvent::kUp) {
-      listener_->on_link_up();
-    } else {
-      parser_.reset();  // a half frame of the old connection is not the start of the next
-      listener_->on_link_down();
-    }
-  };
+  std::unique_ptr<io::Endpoint> endpoint;
   bool up_at_open = false;
   switch (l.kind) {
     case LinkKind::kPx4SitlTcp: {
@@ -35,36 +27,36 @@ void Px4HilLink::open(io::Reactor& reactor, AutopilotLinkListener& listener) {
       ec.tcp_max_clients = 1;
       auto server = std::make_unique<io::TcpServerEndpoint>(reactor, name_ + "-px4", l.host, port, ec);
       bound_port_ = server->local_port();
-      endpoint_ = std::move(server);
-      endpoint_->set_link_handler(link_events);
+      endpoint = std::move(server);
       break;
     }
     case LinkKind::kPx4SitlUdp:
-      endpoint_ = std::make_unique<io::UdpClientEndpoint>(reactor, name_ + "-px4", l.host, port);
+      endpoint = std::make_unique<io::UdpClientEndpoint>(reactor, name_ + "-px4", l.host, port);
       up_at_open = true;
       break;
     case LinkKind::kPx4HitlSerial:
-      endpoint_ =
+      endpoint =
           std::make_unique<io::SerialEndpoint>(reactor, name_ + "-hitl", l.device, static_cast<std::uint32_t>(l.baud));
-      endpoint_->set_link_handler(link_events);
       up_at_open = true;
       break;
     default:
       throw std::logic_error("Px4HilLink: not a PX4 link kind: " + std::string(to_string(l.kind)));
   }
-  endpoint_->set_receiver([this](io::Endpoint&, const std::uint8_t* d, std::size_t n) { on_bytes(d, n); });
+  link_ = std::make_unique<router::MavlinkEndpoint>(
+      reactor, std::move(endpoint), [this](const mavlink::Frame& f, TimeNs rx_ns) { on_frame(f, rx_ns); });
+  link_->set_input_gate([this](TimeNs rx_ns) { return listener_->accept_input(rx_ns); });
+  link_->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
+    if (ev == io::LinkEvent::kUp)
+      listener_->on_link_up();
+    else
+      listener_->on_link_down();
+  });
   if (up_at_open) listener_->on_link_up();
 }
 
 const AutopilotLinkStats& Px4HilLink::stats() const {
-  stats_.refused_clients = endpoint_ ? endpoint_->stats().refused_clients : 0;
+  stats_.refused_clients = link_ ? link_->endpoint().stats().refused_clients : 0;
   return stats_;
-}
-
-void Px4HilLink::on_bytes(const std::uint8_t* data, std::size_t len) {
-  const TimeNs rx_ns = reactor_->now_ns();
-  if (!listener_->accept_input(rx_ns)) return;
-  parser_.feed(data, len, [&](const mavlink::Frame& f) { on_frame(f, rx_ns); });
 }
 
 void Px4HilLink::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
@@ -117,6 +109,6 @@ int Px4HilLink::send_sensors(const SensorExchange& x) {
   return refused;
 }
 
-bool Px4HilLink::send_mavlink(const mavlink::Frame& f) { return endpoint_ && send(f); }
+bool Px4HilLink::send_mavlink(const mavlink::Frame& f) { return link_ && send(f); }
 
 }  // namespace hilsim::runtime

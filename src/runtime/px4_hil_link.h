@@ -19,8 +19,7 @@
 #include <memory>
 #include <string>
 
-#include "io/endpoint.h"
-#include "mavlink/parser.h"
+#include "router/mavlink_endpoint.h"
 #include "runtime/autopilot_link.h"
 
 namespace hilsim::runtime {
@@ -33,27 +32,25 @@ class Px4HilLink final : public AutopilotLink {
   int send_sensors(const SensorExchange& exchange) override;
   bool carries_mavlink() const override { return true; }
   bool send_mavlink(const mavlink::Frame& frame) override;
-  std::size_t tx_queue_depth() const override { return endpoint_ ? endpoint_->tx_queue_depth() : 0; }
+  std::size_t tx_queue_depth() const override { return link_ ? link_->endpoint().tx_queue_depth() : 0; }
   bool autopilot_starts() const override { return false; }
   std::uint16_t bound_port() const override { return bound_port_; }
   const AutopilotLinkStats& stats() const override;
 
-  const mavlink::Parser& parser() const { return parser_; }
+  // the parser's counters (malformed bytes, CRC errors)
+  const mavlink::ParserCounters* parser_counters() const { return link_ ? &link_->parser_counters() : nullptr; }
   // 0: HIL_STATE_QUATERNION not requested
   std::uint64_t ground_truth_interval_us() const { return ground_truth_interval_us_; }
 
  private:
-  void on_bytes(const std::uint8_t* data, std::size_t len);
   void on_frame(const mavlink::Frame& frame, TimeNs rx_ns);
-  bool send(const mavlink::Frame& frame) { return endpoint_->send(frame.data(), frame.size()); }
+  bool send(const mavlink::Frame& frame) { return link_->send(frame); }
 
   VehicleConfig config_;
   std::string name_;
   HilPublisher publisher_;
-  mavlink::Parser parser_;
-  io::Reactor* reactor_ = nullptr;
   AutopilotLinkListener* listener_ = nullptr;
-  std::unique_ptr<io::Endpoint> endpoint_;
+  std::unique_ptr<router::MavlinkEndpoint> link_;
   std::uint16_t bound_port_ = 0;
   std::uint64_t ground_truth_interval_us_ = 0;
   std::uint64_t next_ground_truth_us_ = 0;

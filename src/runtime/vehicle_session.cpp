@@ -8,6 +8,7 @@
 
 #include "io/clock.h"
 #include "io/io_error.h"
+#include "mavlink/enums.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -476,7 +477,7 @@ void VehicleSession::note_collision(const world::CollisionEvent& ev) {
     last_collision_text_ns_ = ev.sim_time_ns;
     char text[128];  // STATUSTEXT keeps the first 50 bytes
     std::snprintf(text, sizeof text, "collision: hit '%s' %.1f m/s", ev.obstacle.data(), ev.approach_speed_m_s);
-    post_to_router(world_messages_.status_text(4, text));  // MAV_SEVERITY_WARNING
+    post_to_router(world_messages_.status_text(mavlink::MAV_SEVERITY_WARNING, text));
   }
 }
 
@@ -499,7 +500,7 @@ void VehicleSession::emit_world_outputs(const world::WorldSensorsConfig& c, cons
       if (((o.entered | o.left) & bit) == 0) continue;
       const bool in = (o.inside & bit) != 0;
       post_to_router(world_messages_.named_int(area_names_[i], in ? 1 : 0, t_us));
-      post_to_router(world_messages_.status_text(6, area_texts_[in ? 1 : 0][i].c_str()));  // MAV_SEVERITY_INFO
+      post_to_router(world_messages_.status_text(mavlink::MAV_SEVERITY_INFO, area_texts_[in ? 1 : 0][i].c_str()));
     }
   }
   if (o.detector_updated) {
