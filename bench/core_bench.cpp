@@ -152,8 +152,10 @@ class Boards {
     }
     for (auto& c : conns_) {
       for (std::size_t k = 0; k + 1 < c->t_sns.size() && k < c->t_cs.size(); ++k)
-        if (c->t_cs[k] > 0 && c->t_sns[k + 1] > c->t_cs[k]) latency_us.push_back((c->t_sns[k + 1] - c->t_cs[k]) / 1e3);
-      for (std::size_t k = 1; k < c->t_sns.size(); ++k) tsns_us.push_back((c->t_sns[k] - c->t_sns[k - 1]) / 1e3);
+        if (c->t_cs[k] > 0 && c->t_sns[k + 1] > c->t_cs[k])
+          latency_us.push_back(static_cast<double>(c->t_sns[k + 1] - c->t_cs[k]) / 1e3);
+      for (std::size_t k = 1; k < c->t_sns.size(); ++k)
+        tsns_us.push_back(static_cast<double>(c->t_sns[k] - c->t_sns[k - 1]) / 1e3);
       close(c->fd);
     }
   }

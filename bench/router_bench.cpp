@@ -50,7 +50,7 @@ mavlink::Frame frame_for(std::uint32_t msgid, std::uint8_t sysid, std::uint8_t t
 double thread_cpu_s() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 int udp_socket_to(std::uint16_t port) {
@@ -141,8 +141,8 @@ Result run_case(int dests, bool targeted, int frames, bool paced) {
   r.p99_us = rt.latency().percentile_us(0.99);
   r.max_us = rt.latency().max_us();
   r.mean_us = rt.latency().mean_us();
-  r.frames_per_s_cpu = r.routed / cpu;
-  r.frames_per_s_wall = r.routed / wall;
+  r.frames_per_s_cpu = static_cast<double>(r.routed) / cpu;
+  r.frames_per_s_wall = static_cast<double>(r.routed) / wall;
   for (int fd : sinks) close(fd);
   close(gen);
   return r;

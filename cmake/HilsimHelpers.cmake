@@ -4,7 +4,9 @@
 
 add_library(hilsim_warnings INTERFACE)
 target_compile_options(hilsim_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>
+  # -Wconversion (GCC's: narrowing and int -> floating point; not sign changes) finds the truncations that
+  # bite in wire formats and time arithmetic; clang's -Wconversion also means -Wsign-conversion, so GCC only
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wconversion>>
   $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic>
   $<$<BOOL:${HILSIM_WERROR}>:-Werror>)
 

@@ -32,7 +32,7 @@ class LatencyHistogram {
     max_ns_ = std::max(max_ns_, latency_ns);
   }
   std::uint64_t count() const { return count_; }
-  double mean_us() const { return count_ ? static_cast<double>(sum_ns_) / count_ / 1e3 : 0.0; }
+  double mean_us() const { return count_ ? static_cast<double>(sum_ns_) / static_cast<double>(count_) / 1e3 : 0.0; }
   double max_us() const { return static_cast<double>(max_ns_) / 1e3; }
   // q in [0, 1]
   double percentile_us(double q) const {

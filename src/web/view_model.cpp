@@ -216,18 +216,19 @@ std::string ViewModel::state_json() {
     json motors = json::array();
     const int n_motors = std::min(8, s.vehicle().model().actuator_count());
     for (int k = 0; k < n_motors; ++k) motors.push_back(round_to(v.motors[k], 1e-3));
-    json j = {{"name", s.name()},
-              {"sim_s", round_to(static_cast<double>(v.sim_time_us) * 1e-6, 1e-3)},
-              {"p", vec(world::enu_from_ned(p_ned))},
-              {"q", quat(enu_flu_from_ned_frd(q))},
-              {"v", vec(world::enu_from_ned(v_ned), 1e-2)},
-              {"motors", motors},
-              {"link", runtime::to_string(static_cast<runtime::LinkState>(v.link_state))},
-              {"actuators_armed", v.armed},
-              {"impacts", v.impacts},
-              {"l_sim_us", v.l_sim_ns < 0 ? json(nullptr) : json(round_to(v.l_sim_ns * 1e-3, 0.1))},
-              {"t_sns_us", v.t_sns_ns < 0 ? json(nullptr) : json(round_to(v.t_sns_ns * 1e-3, 0.1))},
-              {"rtf", round_to(rtf_[i], 1e-3)}};
+    json j = {
+        {"name", s.name()},
+        {"sim_s", round_to(static_cast<double>(v.sim_time_us) * 1e-6, 1e-3)},
+        {"p", vec(world::enu_from_ned(p_ned))},
+        {"q", quat(enu_flu_from_ned_frd(q))},
+        {"v", vec(world::enu_from_ned(v_ned), 1e-2)},
+        {"motors", motors},
+        {"link", runtime::to_string(static_cast<runtime::LinkState>(v.link_state))},
+        {"actuators_armed", v.armed},
+        {"impacts", v.impacts},
+        {"l_sim_us", v.l_sim_ns < 0 ? json(nullptr) : json(round_to(static_cast<double>(v.l_sim_ns) * 1e-3, 0.1))},
+        {"t_sns_us", v.t_sns_ns < 0 ? json(nullptr) : json(round_to(static_cast<double>(v.t_sns_ns) * 1e-3, 0.1))},
+        {"rtf", round_to(rtf_[i], 1e-3)}};
     if (v.paused) j["paused"] = true;
     // faults only while one is active (the message stays small for fleets)
     const runtime::SessionControl& c = s.control();

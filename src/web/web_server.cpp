@@ -295,7 +295,7 @@ struct WebServer::Impl {
                         {"bytes_sent", c->bytes_sent},
                         {"messages", c->messages},
                         {"states_dropped", c->states_dropped},
-                        {"bytes_per_s", c->bytes_sent / age}});
+                        {"bytes_per_s", static_cast<double>(c->bytes_sent) / age}});
       }
     return json{{"clients", list},
                 {"clients_total", clients_total},

@@ -37,7 +37,7 @@ class SyntheticSensors {
     const int steps = static_cast<int>(std::lround(seconds * 250.0));
     for (int i = 0; i < steps; ++i) {
       ++k_;
-      const double t = k_ * 0.004;
+      const double t = static_cast<double>(k_) * 0.004;
       const std::uint64_t t_us = static_cast<std::uint64_t>(k_) * 4000;
       const Truth x = trajectory(t);
       last_ = x;

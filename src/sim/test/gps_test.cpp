@@ -75,8 +75,8 @@ TEST(Gps, PositionErrorHasTheConfiguredSigma) {
   auto sd = [](const std::vector<double>& v) {
     double s = 0, s2 = 0;
     for (double x : v) s += x, s2 += x * x;
-    const double m = s / v.size();
-    return std::sqrt(s2 / v.size() - m * m);
+    const double m = s / static_cast<double>(v.size());
+    return std::sqrt(s2 / static_cast<double>(v.size()) - m * m);
   };
   EXPECT_NEAR(sd(north), std::hypot(0.2, 0.05), 0.05 * std::hypot(0.2, 0.05));
   EXPECT_NEAR(sd(down), std::hypot(0.3, 0.1), 0.05 * std::hypot(0.3, 0.1));
