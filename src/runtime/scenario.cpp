@@ -38,7 +38,12 @@ LinkConfig parse_link(const ConfigNode& node) {
   else
     link.kind = LinkKind::kArduPilotJson;
   link.host = node.get_string("host", link.host);
-  link.port = static_cast<int>(node.get_int("port", 0, 0, 65535));
+  // `port: any`: the OS picks a free port at start (VehicleSession::bound_port()); for tests and
+  // programs that start their autopilot themselves and tell it the port
+  if (node.has("port") && node["port"].is_scalar() && node.get_string("port", "") == "any")
+    link.any_port = true;
+  else
+    link.port = static_cast<int>(node.get_int("port", 0, 0, 65535));
   link.device = node.get_string("device", "");
   link.baud = static_cast<int>(node.get_int("baud", link.baud, 9600, 3000000));
   link.hitl_rate_hz = node.get_double("rate_hz", link.hitl_rate_hz, 1, 4000);
@@ -49,6 +54,8 @@ LinkConfig parse_link(const ConfigNode& node) {
   link.route_mavlink = node.get_bool("route_mavlink", link.kind == LinkKind::kPx4HitlSerial);
   if (link.route_mavlink && link.kind == LinkKind::kArduPilotJson)
     node["route_mavlink"].fail("an ArduPilot JSON physics link carries no MAVLink to route");
+  if (link.any_port && link.kind != LinkKind::kPx4SitlTcp && link.kind != LinkKind::kArduPilotJson)
+    node["port"].fail("'any' needs a link hilsim listens on (px4-sitl, ardupilot-json); this one connects out");
   if (link.kind == LinkKind::kPx4HitlSerial && link.device.empty())
     node.fail("a px4-hitl link needs 'device' (e.g. /dev/ttyACM0)");
   if (link.kind == LinkKind::kPx4HitlSerial && link.send_ground_truth)
@@ -213,7 +220,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       vc.pose = count == 1 ? base_pose : formation_pose(v["formation"], base_pose, k, count);
       if (v.has("sync")) vc.sync = parse_sync(v, "sync", sc.sync);
       vc.link = parse_link(v["link"]);
-      if (vc.link.port == 0)
+      if (vc.link.any_port)
+        vc.link.port = 0;  // the OS picks one per vehicle
+      else if (vc.link.port == 0)
         vc.link.port = default_link_port(vc.link.kind, vc.instance);
       else if (count > 1)
         vc.link.port += k;  // explicit base port: one per member

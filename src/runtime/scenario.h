@@ -43,6 +43,7 @@ struct LinkConfig {
   LinkKind kind = LinkKind::kPx4SitlTcp;
   std::string host = "127.0.0.1";
   int port = 0;  // 0 = the default for the kind and instance
+  bool any_port = false;  // `port: any`: the OS picks one at start (listening kinds: px4-sitl, ardupilot-json)
   std::string device;  // serial
   int baud = 921600;
   double hitl_rate_hz = 250;  // sensor rate for simulator-driven HITL

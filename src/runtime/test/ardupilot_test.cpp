@@ -21,7 +21,6 @@ namespace {
 
 using testing::json_number;
 using testing::json_vec3;
-using testing::port_base;
 
 // ArduPilot SITL's side of the link: a UDP client to the physics port
 class SitlClient {
@@ -71,13 +70,13 @@ class SitlClient {
 double timestamp_of(const std::string& reply) { return json_number(reply, "timestamp").value_or(NAN); }
 
 struct ArduPilotCore {
-  explicit ArduPilotCore(int port) {
+  // the physics port comes from the OS (`port: any`): see port()
+  ArduPilotCore() {
     const std::string yaml =
         "scenario: {name: ardupilot, sim_rate_hz: 1200, realtime: false, seed: 9}\n"
         "ground_stations: []\n"
         "vehicles:\n  - name: copter\n    model: x500\n    companion: none\n"
-        "    link: {kind: ardupilot-json, port: " +
-        std::to_string(port) + "}\n";
+        "    link: {kind: ardupilot-json, port: any}\n";
     RunOptions opts;
     opts.quiet = true;
     core = std::make_unique<FrameworkCore>(parse_scenario(yaml, "ardupilot.yaml"), opts);
@@ -90,15 +89,15 @@ struct ArduPilotCore {
     core->stop();
   }
   const VehicleSession& session() const { return *core->sessions()[0]; }
+  std::uint16_t port() const { return session().bound_port(); }
   // NED z of the body origin resting on its landing gear
   double rest_z_m() const { return -session().vehicle().model().ground_clearance_m(); }
   std::unique_ptr<FrameworkCore> core;
 };
 
 TEST(ArduPilotJson, OneCompactReplyPerFrameAdvancingByTheFramePeriod) {
-  const int port = port_base();
-  ArduPilotCore c(port);
-  SitlClient sitl(static_cast<std::uint16_t>(port));
+  ArduPilotCore c;
+  SitlClient sitl(c.port());
   EXPECT_EQ(c.session().sync(), SyncMode::kBoardDriven);
   constexpr int kFrames = 600;
   double accel_z_sum = 0;
@@ -140,9 +139,8 @@ TEST(ArduPilotJson, OneCompactReplyPerFrameAdvancingByTheFramePeriod) {
 }
 
 TEST(ArduPilotJson, RepeatedFrameGetsTheSameReplyWithoutStepping) {
-  const int port = port_base();
-  ArduPilotCore c(port);
-  SitlClient sitl(static_cast<std::uint16_t>(port));
+  ArduPilotCore c;
+  SitlClient sitl(c.port());
   std::string last;
   for (int k = 1; k <= 50; ++k) last = sitl.step(static_cast<std::uint32_t>(k), 1000);
   ASSERT_FALSE(last.empty());
@@ -162,9 +160,8 @@ TEST(ArduPilotJson, RepeatedFrameGetsTheSameReplyWithoutStepping) {
 }
 
 TEST(ArduPilotJson, FrameCountGoingBackResetsTheVehicle) {
-  const int port = port_base();
-  ArduPilotCore c(port);
-  SitlClient sitl(static_cast<std::uint16_t>(port));
+  ArduPilotCore c;
+  SitlClient sitl(c.port());
   // climb a little, then SITL restarts (frame_count starts over)
   std::string before;
   for (int k = 1000; k < 1000 + 1200; ++k) before = sitl.step(static_cast<std::uint32_t>(k), 2000);
@@ -181,9 +178,8 @@ TEST(ArduPilotJson, FrameCountGoingBackResetsTheVehicle) {
 }
 
 TEST(ArduPilotJson, FullPwmOnAllMotorsClimbs) {
-  const int port = port_base();
-  ArduPilotCore c(port);
-  SitlClient sitl(static_cast<std::uint16_t>(port));
+  ArduPilotCore c;
+  SitlClient sitl(c.port());
   std::string reply;
   for (int k = 1; k <= 1200; ++k) reply = sitl.step(static_cast<std::uint32_t>(k), 2000);
   ASSERT_FALSE(reply.empty());
@@ -199,9 +195,8 @@ TEST(ArduPilotJson, FullPwmOnAllMotorsClimbs) {
 
 TEST(ArduPilotJson, FrameRateSetsTheStep) {
   // SITL asks 400 Hz: every frame is three 1200 Hz physics steps
-  const int port = port_base();
-  ArduPilotCore c(port);
-  SitlClient sitl(static_cast<std::uint16_t>(port));
+  ArduPilotCore c;
+  SitlClient sitl(c.port());
   std::string reply;
   for (int k = 1; k <= 100; ++k) reply = sitl.step(static_cast<std::uint32_t>(k), 1000, 400);
   EXPECT_NEAR(timestamp_of(reply), 100 / 400.0, 1.5e-6);

@@ -22,17 +22,13 @@ namespace {
 using testing::Px4Double;
 using testing::Px4DoubleOptions;
 
-// ports of this test process: away from PX4's defaults and from parallel tests
-// a block of ports above the ephemeral range, per test process (see core_test_support.h)
-int base_port() { return testing::port_base(); }
-
-std::string fleet_yaml(int vehicles, double duration_s, int port, const std::string& extra = "") {
+// the vehicles' ports come from the OS (`port: any`): no test can collide with another or with a PX4
+std::string fleet_yaml(int vehicles, double duration_s, const std::string& extra = "") {
   return "scenario:\n  name: test\n  duration_s: " + std::to_string(duration_s) + "\n  realtime: false\n  seed: 3\n" +
          extra +
          "ground_stations: []\n"
          "vehicles:\n  - name: v\n    model: x500\n    count: " +
-         std::to_string(vehicles) + "\n    companion: none\n    link: {kind: px4-sitl, port: " + std::to_string(port) +
-         ", timeout_s: 0.3}\n";
+         std::to_string(vehicles) + "\n    companion: none\n    link: {kind: px4-sitl, port: any, timeout_s: 0.3}\n";
 }
 
 template <class Pred>
@@ -50,7 +46,7 @@ struct FleetRun {
   std::vector<std::unique_ptr<Px4Double>> doubles;
 };
 
-FleetRun start_fleet(const std::string& yaml, int vehicles, int port) {
+FleetRun start_fleet(const std::string& yaml, int vehicles) {
   FleetRun r;
   RunOptions opts;
   opts.quiet = true;
@@ -58,7 +54,7 @@ FleetRun start_fleet(const std::string& yaml, int vehicles, int port) {
   r.core->start();
   for (int i = 0; i < vehicles; ++i) {
     Px4DoubleOptions o;
-    o.port = static_cast<std::uint16_t>(port + i);
+    o.port = r.core->sessions()[static_cast<std::size_t>(i)]->bound_port();
     o.sysid = static_cast<std::uint8_t>(i + 1);
     r.doubles.push_back(std::make_unique<Px4Double>(o));
     r.doubles.back()->start();
@@ -67,8 +63,7 @@ FleetRun start_fleet(const std::string& yaml, int vehicles, int port) {
 }
 
 TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
-  const int port = base_port();
-  FleetRun r = start_fleet(fleet_yaml(1, 8.0, port), 1, port);
+  FleetRun r = start_fleet(fleet_yaml(1, 8.0), 1);
   ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60)) << "never reached 8 s of sim time";
   r.core->stop();
   for (auto& d : r.doubles) d->stop();
@@ -95,8 +90,8 @@ TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
 // A second client on a vehicle's port (a stray PX4, a test program) is
 // refused: the autopilot that flies the vehicle keeps it, undisturbed.
 TEST(FrameworkCore, SecondAutopilotOnTheSamePortIsRefused) {
-  const int port = base_port();
-  FleetRun r = start_fleet(fleet_yaml(1, 6.0, port), 1, port);
+  FleetRun r = start_fleet(fleet_yaml(1, 6.0), 1);
+  const int port = r.core->sessions()[0]->bound_port();
   ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->stats().exchanges > 250; }, 30));
   const int intruder = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   ASSERT_GE(intruder, 0);
@@ -134,8 +129,8 @@ TEST(FrameworkCore, SecondAutopilotOnTheSamePortIsRefused) {
 }
 
 TEST(FrameworkCore, LockstepIsDeterministic) {
-  auto run = [](int port) {
-    FleetRun r = start_fleet(fleet_yaml(1, 4.0, port), 1, port);
+  auto run = [] {
+    FleetRun r = start_fleet(fleet_yaml(1, 4.0), 1);
     EXPECT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60));
     r.core->stop();
     for (auto& d : r.doubles) d->stop();
@@ -143,15 +138,13 @@ TEST(FrameworkCore, LockstepIsDeterministic) {
     return std::vector<double>{st.p_ned_m.x(),   st.p_ned_m.y(),    st.p_ned_m.z(),
                                st.v_ned_m_s.z(), st.q_ned_body.w(), st.q_ned_body.x()};
   };
-  const int port = base_port() + 2;
-  const auto a = run(port), b = run(port + 1);
+  const auto a = run(), b = run();
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << "z " << a[2] << " vs " << b[2];
 }
 
 TEST(FrameworkCore, StalledAutopilotTimesOutAndRecovers) {
-  const int port = base_port() + 4;
-  FleetRun r = start_fleet(fleet_yaml(1, 0, port), 1, port);
+  FleetRun r = start_fleet(fleet_yaml(1, 0), 1);
   VehicleSession& s = *r.core->sessions()[0];
   Px4Double& px4 = *r.doubles[0];
   ASSERT_TRUE(wait_for([&] { return px4.answers() > 100; }, 30));
@@ -172,8 +165,7 @@ TEST(FrameworkCore, StalledAutopilotTimesOutAndRecovers) {
 }
 
 TEST(FrameworkCore, FifteenVehiclesInLockstep) {
-  const int port = base_port() + 6;
-  FleetRun r = start_fleet(fleet_yaml(15, 3.0, port), 15, port);
+  FleetRun r = start_fleet(fleet_yaml(15, 3.0), 15);
   ASSERT_TRUE(wait_for(
       [&] {
         for (auto& s : r.core->sessions())
@@ -199,17 +191,16 @@ namespace hilsim::runtime {
 namespace {
 
 TEST(FrameworkCore, TimingLogFeedsTheReport) {
-  const int port = base_port() + 22;
   const std::string dir = ::testing::TempDir() + "/hilsim_timing_" + std::to_string(getpid());
   RunOptions opts;
   opts.quiet = true;
   opts.timing_dir = dir;
-  auto core = std::make_unique<FrameworkCore>(parse_scenario(fleet_yaml(2, 2.0, port), "t.yaml"), opts);
+  auto core = std::make_unique<FrameworkCore>(parse_scenario(fleet_yaml(2, 2.0), "t.yaml"), opts);
   core->start();
   std::vector<std::unique_ptr<Px4Double>> doubles;
   for (int i = 0; i < 2; ++i) {
     Px4DoubleOptions o;
-    o.port = static_cast<std::uint16_t>(port + i);
+    o.port = core->sessions()[static_cast<std::size_t>(i)]->bound_port();
     o.sysid = static_cast<std::uint8_t>(i + 1);
     doubles.push_back(std::make_unique<Px4Double>(o));
     doubles.back()->start();

@@ -90,6 +90,18 @@ TEST(Scenario, BadFilesNameFileLineAndKey) {
   EXPECT_NE(e.find("ground truth"), std::string::npos) << e;
 }
 
+TEST(Scenario, AnyPortLeavesThePortToTheOs) {
+  const Scenario sc =
+      parse_scenario("vehicles:\n  - {name: v, count: 3, link: {kind: px4-sitl, port: any}}\n", "a.yaml");
+  ASSERT_EQ(sc.vehicles.size(), 3u);
+  for (const VehicleConfig& v : sc.vehicles) {
+    EXPECT_TRUE(v.link.any_port);
+    EXPECT_EQ(v.link.port, 0);  // bound to 0: the OS picks, no duplicates to refuse
+  }
+  const std::string e = error_of("vehicles:\n  - {name: a, link: {kind: px4-sitl-udp, port: any}}\n");
+  EXPECT_NE(e.find("'any' needs a link hilsim listens on"), std::string::npos) << e;
+}
+
 TEST(Scenario, HitlDefaultsAndPorts) {
   const Scenario sc = parse_scenario(
       "vehicles:\n  - {name: b, link: {kind: px4-hitl, device: /dev/ttyUSB0}}\n"

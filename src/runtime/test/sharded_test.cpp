@@ -15,17 +15,17 @@ namespace hilsim::runtime {
 namespace {
 
 using testing::all_finished;
-using testing::port_base;
 using testing::Px4DoubleFleet;
 using testing::Px4DoubleOptions;
 using testing::summary_text;
 using testing::wait_for;
 
-std::vector<Px4DoubleOptions> px4_fleet(int port, int count) {
+// one PX4 double per vehicle, on the port the OS gave it (`port: any`)
+std::vector<Px4DoubleOptions> px4_fleet(const FrameworkCore& core, int count) {
   std::vector<Px4DoubleOptions> v;
   for (int i = 0; i < count; ++i) {
     Px4DoubleOptions o;
-    o.port = static_cast<std::uint16_t>(port + i);
+    o.port = core.sessions()[static_cast<std::size_t>(i)]->bound_port();
     o.sysid = static_cast<std::uint8_t>(i + 1);
     v.push_back(o);
   }
@@ -34,17 +34,15 @@ std::vector<Px4DoubleOptions> px4_fleet(int port, int count) {
 
 TEST(ShardedExecutor, ThirtyLockstepVehiclesOnTwoShards) {
   constexpr int kVehicles = 30;
-  const int port = port_base();
   const std::string yaml =
       "scenario: {name: sharded, duration_s: 2, realtime: false, seed: 8, executor: sharded, shards: 2}\n"
       "ground_stations: []\n"
       "vehicles:\n  - name: v\n    model: x500\n    count: 30\n    companion: none\n"
-      "    link: {kind: px4-sitl, port: " +
-      std::to_string(port) + ", timeout_s: 0.5}\n";
+      "    link: {kind: px4-sitl, port: any, timeout_s: 0.5}\n";
   RunOptions opts;
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "sharded.yaml"), opts);
-  Px4DoubleFleet px4(px4_fleet(port, kVehicles));
+  Px4DoubleFleet px4(px4_fleet(core, kVehicles));
   core.start();
   px4.start();
   ASSERT_TRUE(wait_for([&] { return all_finished(core); }, 60)) << "not every vehicle reached 2 s of sim time";
@@ -77,18 +75,14 @@ TEST(ShardedExecutor, ThirtyLockstepVehiclesOnTwoShards) {
 
 TEST(ShardedExecutor, SimulatorDrivenAndLockstepNeverShareAShard) {
   // one shard asked for, yet the two kinds of vehicle must get one thread each
-  const int port = port_base();
   const std::string yaml =
       "scenario: {name: mixed, duration_s: 2, realtime: false, seed: 8, executor: sharded, shards: 1}\n"
       "ground_stations: []\n"
       "vehicles:\n"
       "  - name: locked\n    model: x500\n    companion: none\n"
-      "    link: {kind: px4-sitl, port: " +
-      std::to_string(port) +
-      "}\n"
+      "    link: {kind: px4-sitl, port: any}\n"
       "  - name: ticked\n    model: x500\n    companion: none\n    sync: simulator-driven\n"
-      "    link: {kind: px4-sitl, port: " +
-      std::to_string(port + 1) + "}\n";
+      "    link: {kind: px4-sitl, port: any}\n";
   RunOptions opts;
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "mixed.yaml"), opts);
@@ -96,7 +90,7 @@ TEST(ShardedExecutor, SimulatorDrivenAndLockstepNeverShareAShard) {
   const VehicleSession& ticked = *core.session("ticked");
   EXPECT_EQ(locked.sync(), SyncMode::kLockstep);
   EXPECT_EQ(ticked.sync(), SyncMode::kSimulatorDriven);
-  Px4DoubleFleet px4(px4_fleet(port, 2));
+  Px4DoubleFleet px4(px4_fleet(core, 2));
   core.start();
   px4.start();
   ASSERT_TRUE(wait_for([&] { return all_finished(core); }, 30));

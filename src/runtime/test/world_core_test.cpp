@@ -20,16 +20,19 @@
 namespace hilsim::runtime {
 namespace {
 
-// a UDP socket on 127.0.0.1:port, as a ground station listens
+// a UDP socket on 127.0.0.1, as a ground station listens; the OS picks its port
 struct Listener {
   int fd = -1;
-  explicit Listener(int port) {
+  int port = 0;
+  Listener() {
     fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) ADD_FAILURE() << "bind " << port;
+    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) ADD_FAILURE() << "bind";
+    socklen_t n = sizeof a;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+    port = ntohs(a.sin_port);
   }
   ~Listener() { close(fd); }
   template <class F>
@@ -44,7 +47,8 @@ struct Listener {
 };
 
 TEST(WorldCore, WorldSensorsReportToTheGroundStationAsMavlink) {
-  const int port = testing::port_base();
+  Listener gcs;
+  const int port = gcs.port;
   const std::string yaml =
       "scenario: {name: ws, duration_s: 1.0, realtime: false}\n"
       "ground_stations: [udp:127.0.0.1:" +
@@ -63,7 +67,6 @@ TEST(WorldCore, WorldSensorsReportToTheGroundStationAsMavlink) {
       "world:\n"
       "  file: obstacles.xml\n"
       "  areas: [{name: deck, center_ned_m: [-8, 15, -2], size_m: [3, 3, 2]}]\n";
-  Listener gcs(port);
   RunOptions opts;
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "ws.yaml"), opts);
