@@ -34,6 +34,9 @@ Shard::Shard(ShardOptions options, std::vector<VehicleSession*> sessions)
 Shard::~Shard() {
   request_stop();
   join();
+  // the sessions outlive this shard (the core owns them): their timers and
+  // endpoints leave this reactor while it still exists
+  for (VehicleSession* s : sessions_) s->unbind();
 }
 
 void Shard::start() {

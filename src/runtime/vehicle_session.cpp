@@ -55,11 +55,16 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
   publish_view(0);  // viewers see the vehicle where it starts, before its first exchange
 }
 
-VehicleSession::~VehicleSession() {
-  if (reactor_) {
-    for (io::TimerId t : {free_run_timer_, watchdog_timer_, paced_timer_, pause_timer_})
-      if (t != io::kNoTimer) reactor_->cancel_timer(t);
+VehicleSession::~VehicleSession() { unbind(); }
+
+void VehicleSession::unbind() {
+  if (!reactor_) return;
+  for (io::TimerId* t : {&free_run_timer_, &watchdog_timer_, &paced_timer_, &pause_timer_}) {
+    if (*t != io::kNoTimer) reactor_->cancel_timer(*t);
+    *t = io::kNoTimer;
   }
+  link_.reset();
+  reactor_ = nullptr;
 }
 
 TimeNs VehicleSession::now_ns() const {
@@ -78,9 +83,10 @@ void VehicleSession::log(const char* fmt, ...) const {
 }
 
 void VehicleSession::set_state(LinkState s, const char* why) {
-  if (s == state_) return;
-  log("%s -> %s (%s) at sim t=%.3f s", to_string(state_), to_string(s), why, ns_to_s(vehicle_->time_ns()));
-  state_ = s;
+  const LinkState before = state_.load(std::memory_order_relaxed);
+  if (s == before) return;
+  log("%s -> %s (%s) at sim t=%.3f s", to_string(before), to_string(s), why, ns_to_s(vehicle_->time_ns()));
+  state_.store(s, std::memory_order_relaxed);
 }
 
 void VehicleSession::bind(io::Reactor& reactor) {
@@ -316,7 +322,7 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   for (int i = 0; i < 8; ++i) v.motors[i] = static_cast<float>(held_.controls[static_cast<std::size_t>(i)]);
   v.armed = held_.armed;
   v.paused = holding_;
-  v.link_state = static_cast<std::uint8_t>(state_);
+  v.link_state = static_cast<std::uint8_t>(state_.load(std::memory_order_relaxed));
   v.impacts = stats_.impacts;
   const TimeNs from = paced_exchange_ ? exchange_t0_ns_ : last_act_rx_ns_;
   v.l_sim_ns = last_act_rx_ns_ > 0 && sns_tx_ns >= from ? sns_tx_ns - from : -1;

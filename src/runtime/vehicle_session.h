@@ -100,6 +100,9 @@ class VehicleSession final : private AutopilotLinkListener {
 
   // create the link endpoint on `reactor` (the owning thread's); throws io::IoError naming the vehicle
   void bind(io::Reactor& reactor);
+  // leave the reactor before it is destroyed: timers cancelled, the link
+  // closed (link() is null after this); the counters and logs stay readable
+  void unbind();
   // simulator-driven: one exchange now (called at the exchange period)
   void on_tick(TimeNs now_ns);
   // write what the router queued for the autopilot
@@ -109,7 +112,8 @@ class VehicleSession final : private AutopilotLinkListener {
   const std::string& name() const { return config_.name; }
   const VehicleConfig& config() const { return config_; }
   SyncMode sync() const { return options_.sync; }
-  LinkState state() const { return state_; }
+  // any thread (a relaxed atomic: a status for logs and viewers, not a handshake)
+  LinkState state() const { return state_.load(std::memory_order_relaxed); }
   bool finished() const { return finished_.load(std::memory_order_acquire); }
   TimeNs exchange_period_ns() const { return exchange_period_ns_; }
   const sim::Vehicle& vehicle() const { return *vehicle_; }
@@ -197,7 +201,7 @@ class VehicleSession final : private AutopilotLinkListener {
 
   TimeNs exchange_period_ns_ = 0;
   LockstepClock lockstep_;
-  LinkState state_ = LinkState::kWaiting;  // published; the lockstep clock's in lockstep
+  std::atomic<LinkState> state_{LinkState::kWaiting};  // published; the lockstep clock's in lockstep
   sim::ActuatorInput held_;  // zero-order hold of the last command
   std::uint64_t last_sensor_time_us_ = 0;
   std::uint64_t exchange_k_ = 0;

@@ -106,9 +106,9 @@ TEST(Px4HilLink, SendsAnExchangeAndDeliversWhatPx4Says) {
   Peer px4;
   const Scenario sc = scenario_with("{kind: px4-sitl-udp, port: " + std::to_string(px4.port) + "}");
   auto vehicle = make_vehicle(sc, sc.vehicles[0], nullptr);
+  io::Reactor reactor;  // before the link: the link's endpoint leaves it on destruction
   auto link = make_autopilot_link(sc.vehicles[0], vehicle->model().actuator_count());
   ASSERT_NE(dynamic_cast<Px4HilLink*>(link.get()), nullptr);
-  io::Reactor reactor;
   Recorder rec;
   link->open(reactor, rec);
   EXPECT_EQ(rec.ups, 1);  // UDP has no handshake: up at once
@@ -199,9 +199,9 @@ std::vector<std::uint8_t> servo_packet(std::uint32_t frame_count, std::uint16_t 
 TEST(ArduPilotJsonLink, FramesBecomeCommandsAndEachGetsOneJsonLine) {
   const Scenario sc = scenario_with("{kind: ardupilot-json, port: 0}");
   auto vehicle = make_vehicle(sc, sc.vehicles[0], nullptr);
+  io::Reactor reactor;
   auto link = make_autopilot_link(sc.vehicles[0], vehicle->model().actuator_count());
   ASSERT_NE(dynamic_cast<ArduPilotJsonLink*>(link.get()), nullptr);
-  io::Reactor reactor;
   Recorder rec;
   link->open(reactor, rec);
   ASSERT_NE(link->bound_port(), 0);

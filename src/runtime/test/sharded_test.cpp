@@ -115,7 +115,10 @@ TEST(ShardedExecutor, SimulatorDrivenAndLockstepNeverShareAShard) {
   // the simulator-driven one took the actuators its autopilot sent and held them
   EXPECT_GT(ticked.stats().actuators, 0u);
   EXPECT_EQ(ticked.stats().stale_actuators, 0u);
-  EXPECT_EQ(px4.autopilot(1).sensors(), 500u);
+  // every tick sent one HIL_SENSOR; the board-less ticks before its double had connected went
+  // nowhere (simulator-driven does not wait for a board), a few at most even on a slow machine
+  EXPECT_LE(px4.autopilot(1).sensors(), 500u);
+  EXPECT_GE(px4.autopilot(1).sensors(), 490u);
 }
 
 }  // namespace
