@@ -98,6 +98,8 @@ class Endpoint : public Pollable {
   void set_link_handler(LinkHandler handler) { link_handler_ = std::move(handler); }
 
   virtual const EndpointStats& stats() const { return stats_; }
+  // the local port a server or bound client has (the OS's pick for port 0); 0 when it has none
+  virtual std::uint16_t local_port() const { return 0; }
   // a peer is there to send to
   virtual bool connected() const = 0;
   // frames waiting in the transmit queue now (capacity: config().tx_queue_frames)

@@ -76,7 +76,7 @@ class TcpServerEndpoint final : public Endpoint {
   // the fullest client queue
   std::size_t tx_queue_depth() const override;
 
-  std::uint16_t local_port() const { return local_port_; }
+  std::uint16_t local_port() const override { return local_port_; }
   std::size_t client_count() const { return clients_.size(); }
   // the connected clients, oldest first (valid until the next reactor batch)
   std::vector<TcpConnection*> clients() const;

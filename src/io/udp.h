@@ -42,7 +42,7 @@ class UdpServerEndpoint final : public Endpoint {
   void handle_error() override;
   bool connected() const override;
 
-  std::uint16_t local_port() const { return local_port_; }
+  std::uint16_t local_port() const override { return local_port_; }
   // learned peers not timed out
   std::size_t peer_count() const;
   // "a.b.c.d:port" of each learned peer (for logs and tests)
@@ -79,7 +79,7 @@ class UdpClientEndpoint final : public Endpoint {
   void handle_error() override;
   bool connected() const override { return fd_ >= 0; }
 
-  std::uint16_t local_port() const { return local_port_; }
+  std::uint16_t local_port() const override { return local_port_; }
 
  protected:
   void flush_tx() override;

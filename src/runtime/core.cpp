@@ -192,8 +192,8 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   for (const auto& s : sessions_) sysids.push_back(s->config().sysid);
   telemetry_ = std::make_unique<TelemetryBoard>(sysids);
   gs_->set_telemetry_board(telemetry_.get());
-  for (const std::string& spec : scenario_.ground_stations) gs_->add_endpoint(spec);
-  for (const std::string& spec : scenario_.endpoints) gs_->add_endpoint(spec);
+  for (const std::string& spec : scenario_.ground_stations) endpoint_ports_.push_back(gs_->add_endpoint(spec));
+  for (const std::string& spec : scenario_.endpoints) endpoint_ports_.push_back(gs_->add_endpoint(spec));
   for (auto& shard : shards_)
     for (VehicleSession* s : shard->sessions()) {
       // PX4 SITL serves its own MAVLink: the router stays out of its way

@@ -55,6 +55,9 @@ class FrameworkCore {
 
   void print_summary(std::FILE* out) const;
   const std::vector<std::unique_ptr<VehicleSession>>& sessions() const { return sessions_; }
+  // the local port of the scenario's i-th router endpoint (ground_stations first, then endpoints):
+  // the OS's pick for a `udp-server:HOST:0`; 0 for one without a port of its own
+  std::uint16_t endpoint_port(std::size_t i) const { return i < endpoint_ports_.size() ? endpoint_ports_[i] : 0; }
   VehicleSession* session(const std::string& name) const;
   const Scenario& scenario() const { return scenario_; }
   double wall_seconds() const { return wall_s_; }
@@ -79,6 +82,7 @@ class FrameworkCore {
   std::unique_ptr<CameraService> cameras_;  // outlives the sessions (a lockstep step may wait on it)
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
+  std::vector<std::uint16_t> endpoint_ports_;
   std::unique_ptr<TelemetryBoard> telemetry_;  // outlives gs_
   std::unique_ptr<GroundStation> gs_;
   std::thread se_thread_;

@@ -21,8 +21,8 @@ GroundStation::~GroundStation() {
   join();
 }
 
-void GroundStation::add_endpoint(const std::string& spec, const router::AttachOptions& options) {
-  hub_.attach(io::make_endpoint(reactor_, io::parse_endpoint_spec(spec)), options);
+std::uint16_t GroundStation::add_endpoint(const std::string& spec, const router::AttachOptions& options) {
+  return hub_.attach(io::make_endpoint(reactor_, io::parse_endpoint_spec(spec)), options).local_port();
 }
 
 void GroundStation::add_vehicle(router::QueueLink& link, Shard& shard) {

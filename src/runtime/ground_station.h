@@ -36,8 +36,9 @@ class GroundStation {
   explicit GroundStation(GroundStationOptions options);
   ~GroundStation();
 
-  // a network endpoint (spec as io::parse_endpoint_spec reads it); throws naming the spec
-  void add_endpoint(const std::string& spec, const router::AttachOptions& options = {});
+  // a network endpoint (spec as io::parse_endpoint_spec reads it); throws naming the spec.
+  // Returns its local port (the OS's pick for port 0; 0 for a serial device or an unbound client)
+  std::uint16_t add_endpoint(const std::string& spec, const router::AttachOptions& options = {});
   // a vehicle's queue link and the shard that serves it
   void add_vehicle(router::QueueLink& link, Shard& shard);
   // what the router hears the vehicles say, for viewers (before start; not owned)

@@ -3,7 +3,7 @@
 // implementation): binds UDP HOST:PORT, listens for SECONDS, parses every
 // datagram and prints one JSON line: the systems whose HEARTBEAT it heard,
 // with counts, plus CRC errors. Used by hilsim's core tests.
-//   node gcs_listen.js PORT SECONDS [HOST]
+//   node gcs_listen.js PORT SECONDS [HOST]     (PORT 0: the OS picks; the first line says which)
 const dgram = require('dgram');
 const { PassThrough } = require('stream');
 const mavlink = require('node-mavlink');
@@ -30,7 +30,7 @@ const sock = dgram.createSocket('udp4');
 sock.on('message', (msg) => input.write(msg));
 sock.on('error', (e) => { process.stderr.write(`gcs_listen: ${e.message}\n`); process.exit(1); });
 sock.bind(port, host, () => {
-  process.stdout.write(`{"listening":${port}}\n`);
+  process.stdout.write(`{"listening":${sock.address().port}}\n`);
   setTimeout(() => {
     sock.close();
     process.stdout.write(JSON.stringify({ heartbeats, messages, crcErrors }) + '\n');

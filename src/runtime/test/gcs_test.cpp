@@ -27,15 +27,15 @@ namespace {
 
 using testing::all_finished;
 using testing::json_number;
-using testing::port_base;
 using testing::Px4DoubleFleet;
 using testing::Px4DoubleOptions;
 using testing::wait_for;
 
 constexpr int kVehicles = 15;
 
-std::string fleet_yaml(int sim_port, double duration_s, const std::string& ground_stations,
-                       const std::string& endpoints, bool route = true) {
+// the vehicles' simulator ports come from the OS (`port: any`), and so do the test's own endpoints
+std::string fleet_yaml(double duration_s, const std::string& ground_stations, const std::string& endpoints,
+                       bool route = true) {
   return "scenario: {name: gcs, duration_s: " + std::to_string(duration_s) +
          ", realtime: false, seed: 4}\n"
          "ground_stations: [" +
@@ -44,14 +44,14 @@ std::string fleet_yaml(int sim_port, double duration_s, const std::string& groun
          "vehicles:\n  - name: v\n    model: x500\n    count: " +
          std::to_string(kVehicles) +
          "\n    companion: none\n    link: {kind: px4-sitl, route_mavlink: " + (route ? "true" : "false") +
-         ", port: " + std::to_string(sim_port) + "}\n";
+         ", port: any}\n";
 }
 
-std::vector<Px4DoubleOptions> px4_fleet(int sim_port) {
+std::vector<Px4DoubleOptions> px4_fleet(const FrameworkCore& core) {
   std::vector<Px4DoubleOptions> v;
   for (int i = 0; i < kVehicles; ++i) {
     Px4DoubleOptions o;
-    o.port = static_cast<std::uint16_t>(sim_port + i);
+    o.port = core.sessions()[static_cast<std::size_t>(i)]->bound_port();
     o.sysid = static_cast<std::uint8_t>(i + 1);
     v.push_back(o);
   }
@@ -83,23 +83,21 @@ TEST(GroundStation, NodeMavlinkHearsFifteenPx4Heartbeats) {
   ASSERT_EQ(access((dir + "/gcs_listen.js").c_str(), R_OK), 0) << dir << "/gcs_listen.js missing";
   ASSERT_EQ(access((dir + "/node_modules/node-mavlink").c_str(), R_OK), 0)
       << "node-mavlink is not installed: run `npm ci` in " << dir;
-  const int sim_port = port_base();
-  const int gcs_port = port_base() + 16;
-  // listen first (the core's UDP ground-station link is a client to it)
-  const std::string cmd = "cd '" + dir + "' && exec node gcs_listen.js " + std::to_string(gcs_port) + " 5 2>&1";
+  // listen first (the core's UDP ground-station link is a client to it), on a port the OS picks
+  const std::string cmd = "cd '" + dir + "' && exec node gcs_listen.js 0 5 2>&1";
   std::FILE* gcs = popen(cmd.c_str(), "r");
   ASSERT_NE(gcs, nullptr) << "cannot run " << cmd;
   char line[65536];
   ASSERT_NE(std::fgets(line, sizeof line, gcs), nullptr) << "gcs_listen.js printed nothing (is node installed?)";
   const std::string listening = line;
-  ASSERT_NE(listening.find("{\"listening\":" + std::to_string(gcs_port) + "}"), std::string::npos)
-      << "gcs_listen.js: " << listening;
+  const int gcs_port = static_cast<int>(json_number(listening, "listening").value_or(0));
+  ASSERT_GT(gcs_port, 0) << "gcs_listen.js: " << listening;
 
   RunOptions opts;
   opts.quiet = true;
-  FrameworkCore core(
-      parse_scenario(fleet_yaml(sim_port, 3.0, "udp:127.0.0.1:" + std::to_string(gcs_port), ""), "gcs.yaml"), opts);
-  Px4DoubleFleet px4(px4_fleet(sim_port));
+  FrameworkCore core(parse_scenario(fleet_yaml(3.0, "udp:127.0.0.1:" + std::to_string(gcs_port), ""), "gcs.yaml"),
+                     opts);
+  Px4DoubleFleet px4(px4_fleet(core));
   core.start();
   px4.start();
   const bool done = wait_for([&] { return all_finished(core); }, 60);
@@ -135,15 +133,12 @@ TEST(GroundStation, NodeMavlinkHearsFifteenPx4Heartbeats) {
 // for it on 14550: a ground station answering the first sender it hears
 // (pymavlink's udpin and many scripts) must find PX4 itself, not hilsim
 TEST(GroundStation, Px4SitlLinkIsNotRelayedUnlessAsked) {
-  const int sim_port = port_base();
-  const int server_port = port_base() + 16;
   RunOptions opts;
   opts.quiet = true;
-  FrameworkCore core(parse_scenario(fleet_yaml(sim_port, 0, "", "udp-server:127.0.0.1:" + std::to_string(server_port),
-                                               /*route=*/false),
-                                    "gcs.yaml"),
-                     opts);
-  Px4DoubleFleet px4(px4_fleet(sim_port));
+  FrameworkCore core(parse_scenario(fleet_yaml(0, "", "udp-server:127.0.0.1:0", /*route=*/false), "gcs.yaml"), opts);
+  const int server_port = core.endpoint_port(0);
+  ASSERT_GT(server_port, 0);
+  Px4DoubleFleet px4(px4_fleet(core));
   core.start();
   px4.start();
   int gcs_fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -223,14 +218,12 @@ mavlink::Frame gcs_command(std::uint8_t target_system, std::uint8_t seq) {
 }
 
 TEST(GroundStation, TargetedCommandReachesOnlyItsVehicle) {
-  const int sim_port = port_base();
-  const int server_port = port_base() + 16;
   RunOptions opts;
   opts.quiet = true;
-  FrameworkCore core(
-      parse_scenario(fleet_yaml(sim_port, 0, "", "udp-server:127.0.0.1:" + std::to_string(server_port)), "gcs.yaml"),
-      opts);
-  Px4DoubleFleet px4(px4_fleet(sim_port));
+  FrameworkCore core(parse_scenario(fleet_yaml(0, "", "udp-server:127.0.0.1:0"), "gcs.yaml"), opts);
+  const int server_port = core.endpoint_port(0);
+  ASSERT_GT(server_port, 0);
+  Px4DoubleFleet px4(px4_fleet(core));
   core.start();
   px4.start();
 

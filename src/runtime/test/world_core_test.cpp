@@ -352,7 +352,9 @@ std::uint64_t fnv1a(const std::vector<std::uint8_t>& b) {
 }
 
 // one run of a camera over a moving box; the frames' hashes by frame id
-std::map<std::uint64_t, std::uint64_t> camera_run(int udp_port, std::uint64_t* udp_frames) {
+std::map<std::uint64_t, std::uint64_t> camera_run(std::uint64_t* udp_frames) {
+  camera::UdpFrameReceiver rx("127.0.0.1", 0);  // the OS picks the port the camera sends to
+  const int udp_port = rx.port();
   const std::string yaml =
       "scenario: {name: cam, duration_s: 1.0, realtime: false}\n"
       "ground_stations: []\n"
@@ -371,7 +373,6 @@ std::map<std::uint64_t, std::uint64_t> camera_run(int udp_port, std::uint64_t* u
       "  objects:\n"
       "    - {name: bob, shape: box, size_m: [0.1, 0.1, 0.05], position_ned_m: [0.2, 0, -0.03], rgba: [1, 0, 0, 1],\n"
       "       collide: false, motion: {type: oscillate, axis_ned: [0, 1, 0], amplitude_m: 0.15, period_s: 0.8}}\n";
-  camera::UdpFrameReceiver rx("127.0.0.1", static_cast<std::uint16_t>(udp_port));
   RunOptions opts;
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "cam.yaml"), opts);
@@ -399,10 +400,9 @@ std::map<std::uint64_t, std::uint64_t> camera_run(int udp_port, std::uint64_t* u
 }
 
 TEST(Cameras, LockstepFramesAreAFunctionOfSimTimeAndReachShmAndUdpReaders) {
-  const int port = testing::port_base() + 10;
   std::uint64_t udp1 = 0, udp2 = 0;
-  const auto a = camera_run(port, &udp1);
-  const auto b = camera_run(port + 1, &udp2);
+  const auto a = camera_run(&udp1);
+  const auto b = camera_run(&udp2);
   ASSERT_GE(a.size(), 10u) << "the shm reader saw too few frames";
   int compared = 0;
   for (const auto& [id, hash] : a) {
@@ -571,7 +571,8 @@ namespace hilsim::runtime {
 namespace {
 
 TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
-  const int gcs_port = testing::port_base() + 27;
+  Listener gcs_socket;  // the ground station's socket, on a port the OS picks
+  const int gcs_port = gcs_socket.port;
   const std::string yaml =
       "scenario: {name: gimbal, duration_s: 3.0, realtime: false}\n"
       "ground_stations: [udp:127.0.0.1:" +
@@ -586,12 +587,7 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
       "      - {name: front, width: 96, height: 64, fov_deg: 60, rate_hz: 25,\n"
       "         gimbal: {mode: stabilized, pitch_deg: -90}}\n"
       "world: {file: flat.xml}\n";
-  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-  sockaddr_in me{};
-  me.sin_family = AF_INET;
-  me.sin_port = htons(static_cast<std::uint16_t>(gcs_port));
-  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&me), sizeof me), 0);
+  const int fd = gcs_socket.fd;
   RunOptions opts;
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "gimbal.yaml"), opts);
@@ -645,7 +641,6 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
       },
       30);
   core.stop();
-  close(fd);
   EXPECT_TRUE(acked);
   EXPECT_NEAR(pitch_deg, -45, 0.5) << "the camera looks 45 degrees down at the end";
   ASSERT_GE(reached_ns, 0);
