@@ -26,13 +26,13 @@
 #include <cstdint>
 
 #include "autopilot/flight_controller.h"
+#include "mavlink/enums.h"
 #include "mavlink/messages.h"
 
 namespace hilsim::autopilot {
 
-// MAV_CMD values used here that enums.h does not list
-inline constexpr std::uint16_t kMavCmdDoPauseContinue = 193;
-inline constexpr std::uint16_t kMavCmdDoSetMissionCurrent = 224;
+inline constexpr std::uint16_t kMavCmdDoPauseContinue = mavlink::MAV_CMD_DO_PAUSE_CONTINUE;
+inline constexpr std::uint16_t kMavCmdDoSetMissionCurrent = mavlink::MAV_CMD_DO_SET_MISSION_CURRENT;
 inline constexpr float kArmForceMagic = 21196.0f;
 
 // one command from either message, with params 5..7 in degrees / metres

@@ -30,35 +30,37 @@
 
 #include "autopilot/flight_controller.h"
 #include "geo/geodesy.h"
+#include "mavlink/enums.h"
 
 namespace hilsim::autopilot {
 
+// the MAVLink values the mission code compares with, by short names (values from mavlink/enums.h)
 namespace mav_cmd {
-inline constexpr std::uint16_t kNavWaypoint = 16;
-inline constexpr std::uint16_t kNavLoiterUnlim = 17;
-inline constexpr std::uint16_t kNavLoiterTurns = 18;
-inline constexpr std::uint16_t kNavLoiterTime = 19;
-inline constexpr std::uint16_t kNavReturnToLaunch = 20;
-inline constexpr std::uint16_t kNavLand = 21;
-inline constexpr std::uint16_t kNavTakeoff = 22;
-inline constexpr std::uint16_t kNavLast = 95;  // NAV commands are 16..95
-inline constexpr std::uint16_t kDoChangeSpeed = 178;
+inline constexpr std::uint16_t kNavWaypoint = mavlink::MAV_CMD_NAV_WAYPOINT;
+inline constexpr std::uint16_t kNavLoiterUnlim = mavlink::MAV_CMD_NAV_LOITER_UNLIM;
+inline constexpr std::uint16_t kNavLoiterTurns = mavlink::MAV_CMD_NAV_LOITER_TURNS;
+inline constexpr std::uint16_t kNavLoiterTime = mavlink::MAV_CMD_NAV_LOITER_TIME;
+inline constexpr std::uint16_t kNavReturnToLaunch = mavlink::MAV_CMD_NAV_RETURN_TO_LAUNCH;
+inline constexpr std::uint16_t kNavLand = mavlink::MAV_CMD_NAV_LAND;
+inline constexpr std::uint16_t kNavTakeoff = mavlink::MAV_CMD_NAV_TAKEOFF;
+inline constexpr std::uint16_t kNavLast = mavlink::MAV_CMD_NAV_LAST;  // NAV commands are 16..95
+inline constexpr std::uint16_t kDoChangeSpeed = mavlink::MAV_CMD_DO_CHANGE_SPEED;
 }  // namespace mav_cmd
 
 namespace mav_frame {
-inline constexpr int kGlobal = 0;
-inline constexpr int kLocalNed = 1;
-inline constexpr int kMission = 2;
-inline constexpr int kGlobalRelativeAlt = 3;
-inline constexpr int kLocalEnu = 4;
-inline constexpr int kGlobalInt = 5;
-inline constexpr int kGlobalRelativeAltInt = 6;
-inline constexpr int kLocalOffsetNed = 7;
-inline constexpr int kBodyNed = 8;
-inline constexpr int kBodyOffsetNed = 9;
-inline constexpr int kGlobalTerrainAlt = 10;
-inline constexpr int kGlobalTerrainAltInt = 11;
-inline constexpr int kBodyFrd = 12;
+inline constexpr int kGlobal = mavlink::MAV_FRAME_GLOBAL;
+inline constexpr int kLocalNed = mavlink::MAV_FRAME_LOCAL_NED;
+inline constexpr int kMission = mavlink::MAV_FRAME_MISSION;
+inline constexpr int kGlobalRelativeAlt = mavlink::MAV_FRAME_GLOBAL_RELATIVE_ALT;
+inline constexpr int kLocalEnu = mavlink::MAV_FRAME_LOCAL_ENU;
+inline constexpr int kGlobalInt = mavlink::MAV_FRAME_GLOBAL_INT;
+inline constexpr int kGlobalRelativeAltInt = mavlink::MAV_FRAME_GLOBAL_RELATIVE_ALT_INT;
+inline constexpr int kLocalOffsetNed = mavlink::MAV_FRAME_LOCAL_OFFSET_NED;
+inline constexpr int kBodyNed = mavlink::MAV_FRAME_BODY_NED;
+inline constexpr int kBodyOffsetNed = mavlink::MAV_FRAME_BODY_OFFSET_NED;
+inline constexpr int kGlobalTerrainAlt = mavlink::MAV_FRAME_GLOBAL_TERRAIN_ALT;
+inline constexpr int kGlobalTerrainAltInt = mavlink::MAV_FRAME_GLOBAL_TERRAIN_ALT_INT;
+inline constexpr int kBodyFrd = mavlink::MAV_FRAME_BODY_FRD;
 }  // namespace mav_frame
 
 // where mission coordinates are resolved

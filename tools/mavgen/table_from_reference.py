@@ -138,6 +138,14 @@ EXTRA_ENUMS = [
 ]
 
 
+# values of listed enums that the reference leaves out (from common.xml), for the reference autopilot
+EXTRA_VALUES = {
+    "MAV_CMD": [(18, "MAV_CMD_NAV_LOITER_TURNS"), (95, "MAV_CMD_NAV_LAST"), (178, "MAV_CMD_DO_CHANGE_SPEED"),
+                (193, "MAV_CMD_DO_PAUSE_CONTINUE"), (224, "MAV_CMD_DO_SET_MISSION_CURRENT")],
+    "MAV_FRAME": [(2, "MAV_FRAME_MISSION")],
+}
+
+
 def camel(name):
     return "".join(p[:1] + p[1:].lower() for p in name.split("_"))
 
@@ -157,6 +165,14 @@ def parse_enums(text, path):
             if current is None:
                 fail("%s:%d: enum value before any enum heading" % (path, start + 1 + k))
             current[2].append((int(m.group(1), 0), m.group(2), bool(m.group(3))))
+    for name, extra in EXTRA_VALUES.items():
+        for e in enums:
+            if e[0] != name:
+                continue
+            for value, vname in extra:
+                if not any(v[1] == vname for v in e[2]):
+                    e[2].append((value, vname, False))
+            e[2].sort(key=lambda v: v[0])
     for name, bitmask, values in EXTRA_ENUMS:
         if not any(e[0] == name for e in enums):
             enums.append((name, bitmask, [(v, n, False) for v, n in values]))

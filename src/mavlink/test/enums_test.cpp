@@ -28,6 +28,17 @@ TEST(Enums, ValuesAndWidthsFromTheSpecification) {
   EXPECT_EQ(MAV_COMP_ID_AUTOPILOT1, 1);
   EXPECT_EQ(MAV_COMP_ID_MISSIONPLANNER, 190);
   EXPECT_EQ(MAV_VTOL_STATE_MC, 3);
+  // values added from common.xml for the reference autopilot
+  EXPECT_EQ(MAV_SYS_STATUS_SENSOR_3D_GYRO, 0x1u);
+  EXPECT_EQ(MAV_SYS_STATUS_SENSOR_AHRS, 0x200000u);
+  EXPECT_EQ(MAV_SYS_STATUS_SENSOR_PREARM_CHECK, 0x10000000u);
+  EXPECT_EQ(MAV_FRAME_MISSION, 2);
+  EXPECT_EQ(MAV_CMD_NAV_LOITER_TURNS, 18);
+  EXPECT_EQ(MAV_CMD_NAV_LAST, 95);
+  EXPECT_EQ(MAV_CMD_DO_CHANGE_SPEED, 178);
+  EXPECT_EQ(MAV_CMD_DO_PAUSE_CONTINUE, 193);
+  EXPECT_EQ(MAV_CMD_DO_SET_MISSION_CURRENT, 224);
+  static_assert(std::is_same_v<std::underlying_type_t<MavSysStatusSensor>, std::uint32_t>);
   static_assert(std::is_same_v<std::underlying_type_t<MavCmd>, std::uint16_t>);
   static_assert(std::is_same_v<std::underlying_type_t<HilSensorUpdatedFlags>, std::uint32_t>);
   static_assert(std::is_same_v<std::underlying_type_t<MavProtocolCapability>, std::uint64_t>);
