@@ -13,8 +13,6 @@ Navigator::Navigator(const FlightSettings& settings, const FlightClock& clock, E
                      const Estimator& estimator, const Home& home)
     : s_(settings), clock_(clock), events_(events), est_(estimator), home_(home) {}
 
-Vec3 Navigator::current_position() const { return est_.p_ned_m(); }
-
 void Navigator::on_mode_entered() {
   nav_kind_prev_ = NavCommand::Kind::kNone;
   nav_seq_prev_ = -2;
@@ -59,6 +57,8 @@ void Navigator::begin_precision_land() {
   begin_land();
   precland_.start(est_.p_ned_m(), clock_.t_s, false);
 }
+
+void Navigator::begin_offboard() { offboard_hold_ = est_.p_ned_m(); }
 
 void Navigator::begin_manual() {
   hold_point_ = est_.p_ned_m();
@@ -402,9 +402,7 @@ FlightDemand Navigator::navigate(FlightMode mode, bool landed, double dt, std::o
       d.wants_air = true;
       if (!landed_ && std::abs(p.z() - takeoff_target_z_) < 0.3) {
         *next_mode = FlightMode::kHold;
-        hold_latched_ = true;
-        hold_point_ = Vec3(takeoff_xy_.x(), takeoff_xy_.y(), takeoff_target_z_);
-        hold_speed_ = s_.xy_cruise;
+        hold_at(Vec3(takeoff_xy_.x(), takeoff_xy_.y(), takeoff_target_z_));
         events_.status_text(kSeverityInfo, "Takeoff complete");
       }
       break;

@@ -44,7 +44,7 @@ class Navigator {
   void begin_rtl();
   void begin_takeoff(double target_z_ned_m);
   void begin_precision_land();
-  void begin_offboard() { offboard_hold_ = current_position(); }
+  void begin_offboard();
   void begin_manual();
   void hold_at(const Vec3& p_ned_m);
   void reset_yaw(double yaw_rad) { yaw_sp_ = yaw_rad; }
@@ -74,7 +74,6 @@ class Navigator {
     bool valid = false;
   };
 
-  Vec3 current_position() const;
   void hold_demand(FlightDemand& d, double dt);
   void land_demand(FlightDemand& d, const Vec3& point, bool goto_first, bool descend, double dt,
                    double descent_scale = 1.0);

@@ -99,7 +99,7 @@ void VehicleSession::bind(io::Reactor& reactor) {
     paced_exchange_ = false;
   });
   pause_timer_ = reactor.add_standby_timer([this] {
-    if (holding_) step_or_hold(held_rx_ns_);
+    if (holding_) step_or_hold();
   });
   if (!link_ && options_.sync == SyncMode::kLockstep) {
     // no autopilot: the vehicle steps at real-time pace with its actuators at rest
@@ -225,7 +225,7 @@ void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
       }
       last_act_rx_ns_ = rx_ns;
       if (TimingRecord* r = timing_.last(); r && r->t_act_rx_ns == 0) r->t_act_rx_ns = rx_ns;
-      step_or_hold(rx_ns);
+      step_or_hold();
       break;
     }
     case SyncMode::kBoardDriven:
@@ -240,14 +240,13 @@ void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
 
 bool VehicleSession::held_by_pause() const {
   if (options_.sync != SyncMode::kLockstep || !control_.paused.load(std::memory_order_relaxed)) return false;
-  return last_sensor_time_us_ >= control_.step_until_us.load(std::memory_order_relaxed);
+  return lockstep_.last_sensor_us() >= control_.step_until_us.load(std::memory_order_relaxed);
 }
 
-void VehicleSession::step_or_hold(TimeNs rx_ns) {
+void VehicleSession::step_or_hold() {
   if (held_by_pause()) {
     if (!holding_) ++stats_.paused_holds;
     holding_ = true;
-    held_rx_ns_ = rx_ns;
     reactor_->arm_timer_at(pause_timer_, now_ns() + kPausePollNs);
     publish_view(last_sns_tx_ns_);  // viewers see the pause
     return;
@@ -266,7 +265,6 @@ void VehicleSession::step_or_hold(TimeNs rx_ns) {
     const TimeNs due = lockstep_.due_ns(speed);
     if (due > now_ns() + 20 * kNsPerUs) {
       paced_waiting_ = true;
-      paced_rx_ns_ = rx_ns;
       reactor_->arm_timer_at(paced_timer_, due);
       return;
     }
@@ -309,7 +307,7 @@ void VehicleSession::apply_controls() {
 void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   const sim::KinematicSample& k = vehicle_->truth();
   ViewSample v;
-  v.sim_time_us = last_sensor_time_us_;
+  v.sim_time_us = lockstep_.last_sensor_us();
   for (int i = 0; i < 3; ++i) {
     v.p_ned_m[i] = static_cast<float>(k.state.p_ned_m(i));
     v.v_ned_m_s[i] = static_cast<float>(k.state.v_ned_m_s(i));
@@ -378,7 +376,6 @@ void VehicleSession::exchange(double frame_dt_s) {
   }
   exchange_world_ns_ = 0;
   record_truth();
-  last_sensor_time_us_ = x.time_usec;
   lockstep_.sensor_sent(x.time_usec);
   ++exchange_k_;
   ++stats_.exchanges;

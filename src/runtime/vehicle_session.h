@@ -197,13 +197,11 @@ class VehicleSession final : private AutopilotLinkListener {
   io::TimerId paced_timer_ = io::kNoTimer;  // the speed cap's wait
   io::TimerId pause_timer_ = io::kNoTimer;  // polls a pause for its release
   bool paced_waiting_ = false;
-  TimeNs paced_rx_ns_ = 0;
 
   TimeNs exchange_period_ns_ = 0;
   LockstepClock lockstep_;
   std::atomic<LinkState> state_{LinkState::kWaiting};  // published; the lockstep clock's in lockstep
   sim::ActuatorInput held_;  // zero-order hold of the last command
-  std::uint64_t last_sensor_time_us_ = 0;
   std::uint64_t exchange_k_ = 0;
   std::atomic<bool> finished_{false};
   SessionStats stats_;
@@ -213,11 +211,10 @@ class VehicleSession final : private AutopilotLinkListener {
   void apply_controls();
   bool link_cut(TimeNs now_ns) const { return control_.link_cut_until_ns.load(std::memory_order_relaxed) > now_ns; }
   // lockstep: step now, or hold the answer while paused (polled every 10 ms)
-  void step_or_hold(TimeNs rx_ns);
+  void step_or_hold();
   bool held_by_pause() const;
   void publish_view(TimeNs sns_tx_ns);
   bool holding_ = false;
-  TimeNs held_rx_ns_ = 0;
   double applied_speed_ = 0;
   std::uint32_t applied_motors_ = 0;
   float applied_noise_ = 1.0f;
