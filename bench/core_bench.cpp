@@ -5,6 +5,10 @@
 //   T_sns = t_sns(k+1) - t_sns(k)  simulator-driven at a requested 4 ms period
 //   lockstep speed                 sim seconds per wall second, 1 vehicle, instant answers
 //   fleet capacity                 N vehicles in lockstep (sharded), aggregate real-time factor
+//   lockstep CPU                   the core's CPU per simulated second under a speed cap of 1 and 8
+//                                  and uncapped, against a board that blocks in poll() and answers
+//                                  every HIL_SENSOR at once (as PX4 SITL does): the PX4-less twin of
+//                                  scripts/bench_px4_cpu.sh
 //
 //   hilsim-bench-core [--seconds S] [--out DIR]
 // With --out, writes board_<vehicle>.csv timing logs per case (for `hilsim report`).
@@ -14,10 +18,12 @@
 #include <poll.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +44,13 @@ using namespace hilsim;
 
 namespace {
 
-enum class BoardMode { kBoardDriven, kPassive, kLockstepEcho };
+enum class BoardMode { kBoardDriven, kPassive, kLockstepEcho, kLockstepEchoBlocking };
+
+double cpu_seconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 // N emulated autopilot boards on one thread (poll), each a TCP client of the core
 class Boards {
@@ -106,7 +118,7 @@ class Boards {
     mavlink::HilActuatorControls a;
     a.time_usec = time_usec;
     a.mode = 129;
-    a.flags = mode_ == BoardMode::kLockstepEcho ? 1 : 0;
+    a.flags = echoes() ? 1 : 0;
     for (int m = 0; m < 4; ++m) a.controls[static_cast<std::size_t>(m)] = 0.5f;
     const mavlink::Frame f = mavlink::pack(a, c.sysid, 1, c.seq++);
     (void)!::send(c.fd, f.data(), f.size(), MSG_NOSIGNAL);
@@ -127,7 +139,8 @@ class Boards {
       conns_[i]->next_send = t0 + period_ns_ + static_cast<TimeNs>(i) * period_ns_ / static_cast<TimeNs>(conns_.size());
     std::uint8_t buf[16384];
     while (!stop_) {
-      poll(fds.data(), fds.size(), 0);
+      // blocking: a board that sleeps between messages like PX4 (for the CPU case)
+      poll(fds.data(), fds.size(), mode_ == BoardMode::kLockstepEchoBlocking ? 20 : 0);
       const TimeNs now = io::monotonic_now_ns();
       for (std::size_t i = 0; i < conns_.size(); ++i) {
         Conn& c = *conns_[i];
@@ -140,7 +153,7 @@ class Boards {
               if (!mavlink::unpack(f, s)) return;
               c.t_sns.push_back(rx);
               c.last_time_usec = s.time_usec;
-              if (mode_ == BoardMode::kLockstepEcho) send_actuator(c, s.time_usec);
+              if (echoes()) send_actuator(c, s.time_usec);
             });
         }
         // board-driven: the board's own timer sends the actuator, which triggers the step
@@ -158,8 +171,14 @@ class Boards {
         tsns_us.push_back(static_cast<double>(c->t_sns[k] - c->t_sns[k - 1]) / 1e3);
       close(c->fd);
     }
+    cpu_s = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
   }
+  bool echoes() const { return mode_ == BoardMode::kLockstepEcho || mode_ == BoardMode::kLockstepEchoBlocking; }
 
+ public:
+  double cpu_s = 0;  // this thread's CPU, after stop()
+
+ private:
   BoardMode mode_;
   TimeNs period_ns_;
   std::vector<std::unique_ptr<Conn>> conns_;
@@ -167,8 +186,9 @@ class Boards {
   std::atomic<bool> stop_{false};
 };
 
-std::string scenario_yaml(int n, const char* sync, const char* executor, int port, double duration) {
-  return std::string("scenario:\n  name: bench\n  realtime: true\n  sync: ") + sync + "\n  executor: " + executor +
+std::string scenario_yaml(int n, const char* sync, const char* executor, int port, double duration, double speed = 0) {
+  return std::string("scenario:\n  name: bench\n  realtime: true\n  speed: ") + std::to_string(speed) +
+         "\n  sync: " + sync + "\n  executor: " + executor +
          "\n  shards: 2\n  duration_s: " + std::to_string(duration) +
          "\nground_stations: []\nvehicles:\n  - name: v\n    model: x500\n    count: " + std::to_string(n) +
          "\n    companion: none\n    sensors: {gps: {rate_hz: 10}}\n    link: {kind: px4-sitl, port: " +
@@ -187,21 +207,24 @@ void print_row(const char* label, int n, const std::vector<double>& xs_us, int s
 struct CaseResult {
   std::vector<double> latency_us, tsns_us;
   double sim_s = 0, wall_s = 0;
+  double core_cpu_s = 0;  // the process's CPU from start to stop, less the boards' thread
 };
 
 CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mode, double seconds, int port,
-                    const std::string& out_dir, const std::string& name) {
+                    const std::string& out_dir, const std::string& name, double speed = 0) {
   runtime::RunOptions opts;
   opts.quiet = true;
-  runtime::FrameworkCore core(runtime::parse_scenario(scenario_yaml(n, sync, executor, port, seconds), "bench.yaml"),
-                              opts);
+  runtime::FrameworkCore core(
+      runtime::parse_scenario(scenario_yaml(n, sync, executor, port, seconds, speed), "bench.yaml"), opts);
   Boards boards(n, port, mode, 4 * kNsPerMs);
+  const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   core.start();
   boards.start();
   core.wait();
   boards.stop();
   core.stop();
   CaseResult r;
+  r.core_cpu_s = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0 - boards.cpu_s;
   r.latency_us = boards.latency_us;
   r.tsns_us = boards.tsns_us;
   r.sim_s = ns_to_s(core.sessions()[0]->vehicle().time_ns());
@@ -247,6 +270,18 @@ int main(int argc, char** argv) {
     const double sim_seconds = n == 1 ? 60.0 : 10.0;
     const CaseResult r = run_case(n, "lockstep", executor, BoardMode::kLockstepEcho, sim_seconds, port, "", "");
     std::printf("| %s | %d | %.1f | %.2f | %.1fx |\n", executor, n, r.sim_s, r.wall_s, r.sim_s / r.wall_s);
+    std::fflush(stdout);
+  }
+  std::printf(
+      "\n| lockstep CPU, 1 vehicle, board answers at once | speed cap | real-time factor | core CPU %% of a core | "
+      "core CPU %% per simulated second |\n|---|---|---|---|---|\n");
+  for (double speed : {1.0, 8.0, 0.0}) {
+    const double sim_seconds = speed == 1.0 ? std::min(seconds, 20.0) : 60.0;
+    const CaseResult r =
+        run_case(1, "lockstep", "threads", BoardMode::kLockstepEchoBlocking, sim_seconds, port, "", "", speed);
+    const std::string cap = speed > 0 ? std::to_string(static_cast<int>(speed)) + "x" : std::string("none");
+    std::printf("| | %s | %.2f | %.2f | %.3f |\n", cap.c_str(), r.sim_s / r.wall_s, 100.0 * r.core_cpu_s / r.wall_s,
+                100.0 * r.core_cpu_s / r.sim_s);
     std::fflush(stdout);
   }
   return 0;

@@ -31,9 +31,14 @@ bool Endpoint::send(const std::uint8_t* frame, std::size_t len) {
     return false;
   }
   ++stats_.tx_queued;
-  // while waiting for EPOLLOUT a write would only block
-  if (!write_armed_) flush_tx();
+  // while waiting for EPOLLOUT a write would only block; in a batch, uncork() writes
+  if (!write_armed_ && corked_ == 0) flush_tx();
   return true;
+}
+
+void Endpoint::uncork() {
+  if (corked_ > 0 && --corked_ > 0) return;
+  if (!write_armed_ && !tx_.empty()) flush_tx();
 }
 
 void Endpoint::register_fd() {

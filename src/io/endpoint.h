@@ -10,6 +10,11 @@
 // rest: a stream endpoint keeps the unsent remainder of a started frame at
 // the front of its queue until it is written. A queued frame is written at
 // once when the fd accepts it, else when the fd becomes writable.
+// Batches: between cork() and uncork() send() only queues, and uncork()
+// writes the batch with as few system calls as the kind allows (one writev
+// for a stream, one sendmmsg for a UDP client): a simulator's per-exchange
+// burst (HIL_GPS, HIL_SENSOR, SYSTEM_TIME...) then costs one syscall, not
+// one per message. TxBatch does the pair for a scope.
 //
 // Input: the receiver gets, on the reactor thread, one call per datagram
 // (UDP) or whatever bytes one read() returned (TCP, serial; frames may be
@@ -94,6 +99,9 @@ class Endpoint : public Pollable {
 
   // queue one whole frame; false if refused (see EndpointStats)
   virtual bool send(const std::uint8_t* frame, std::size_t len);
+  // hold writes until uncork() (nesting counts); uncork() writes what was queued
+  virtual void cork() { ++corked_; }
+  virtual void uncork();
   void set_receiver(Receiver receiver) { receiver_ = std::move(receiver); }
   void set_link_handler(LinkHandler handler) { link_handler_ = std::move(handler); }
 
@@ -122,6 +130,7 @@ class Endpoint : public Pollable {
   // set or clear EPOLLOUT interest (no syscall when unchanged)
   void arm_write(bool on);
   bool write_armed() const { return write_armed_; }
+  int corked() const { return corked_; }
   // count and hand received bytes to the receiver
   void deliver(const std::uint8_t* data, std::size_t len);
   void notify_link(Endpoint& link, LinkEvent event);
@@ -145,6 +154,19 @@ class Endpoint : public Pollable {
   LinkHandler link_handler_;
   bool registered_ = false;
   bool write_armed_ = false;
+  int corked_ = 0;
+};
+
+// cork() for a scope: the sends inside go out together when it ends
+class TxBatch {
+ public:
+  explicit TxBatch(Endpoint& endpoint) : endpoint_(endpoint) { endpoint_.cork(); }
+  ~TxBatch() { endpoint_.uncork(); }
+  TxBatch(const TxBatch&) = delete;
+  TxBatch& operator=(const TxBatch&) = delete;
+
+ private:
+  Endpoint& endpoint_;
 };
 
 }  // namespace hilsim::io

@@ -126,6 +126,7 @@ void TcpServerEndpoint::handle_read() {
     });
     conn->set_link_handler([this](Endpoint& link, LinkEvent event) { notify_link(link, event); });
     TcpConnection& ref = *conn;
+    for (int k = 0; k < corked(); ++k) conn->cork();  // joins a batch in progress
     clients_.push_back(std::move(conn));
     try {
       ref.open_stream(cfd);
@@ -163,6 +164,19 @@ bool TcpServerEndpoint::send(const std::uint8_t* frame, std::size_t len) {
   --broadcasting_;
   if (broadcasting_ == 0 && closed_pending_) sweep_closed();
   return taken;
+}
+
+void TcpServerEndpoint::cork() {
+  Endpoint::cork();
+  for (auto& c : clients_) c->cork();
+}
+
+void TcpServerEndpoint::uncork() {
+  ++broadcasting_;
+  for (std::size_t i = 0; i < clients_.size(); ++i) clients_[i]->uncork();
+  --broadcasting_;
+  if (broadcasting_ == 0 && closed_pending_) sweep_closed();
+  Endpoint::uncork();
 }
 
 void TcpServerEndpoint::on_client_closed(TcpConnection& /*conn*/) {

@@ -71,6 +71,9 @@ class TcpServerEndpoint final : public Endpoint {
   void handle_error() override;
 
   bool send(const std::uint8_t* frame, std::size_t len) override;
+  // a batch holds every client's writes
+  void cork() override;
+  void uncork() override;
   bool connected() const override { return !clients_.empty(); }
   const EndpointStats& stats() const override;
   // the fullest client queue

@@ -59,6 +59,17 @@ int TxQueue::peek_front(iovec out[2]) const {
   return spans(head_byte_, front_length(), out);
 }
 
+std::size_t TxQueue::peek_frames(iovec* iov, int* counts, std::size_t max) const {
+  const std::size_t n = std::min(max, frames_);
+  std::size_t start = head_byte_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t len = lengths_[(head_frame_ + i) % lengths_.size()];
+    counts[i] = spans(start, len, iov + 2 * i);
+    start = (start + len) % bytes_.size();
+  }
+  return n;
+}
+
 std::size_t TxQueue::front_length() const { return frames_ == 0 ? 0 : lengths_[head_frame_]; }
 
 void TxQueue::pop() {

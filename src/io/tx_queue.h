@@ -46,6 +46,9 @@ class TxQueue {
   int peek_front(iovec out[2]) const;
   std::size_t front_length() const;
   void pop();
+  // datagram use, batched: up to max frames from the front, frame i as
+  // counts[i] (1 or 2) iovecs at iov[2 * i]; returns how many frames
+  std::size_t peek_frames(iovec* iov, int* counts, std::size_t max) const;
 
   // drop everything; returns the number of frames dropped
   std::size_t clear();

@@ -270,30 +270,44 @@ void UdpClientEndpoint::handle_error() {
 }
 
 void UdpClientEndpoint::flush_tx() {
+  // one sendmmsg for everything queued (a batch), up to kBatch datagrams per call
+  constexpr std::size_t kBatch = 16;
+  iovec iov[2 * kBatch];
+  int counts[kBatch];
+  mmsghdr msgs[kBatch];
+  int refused_retries = 0;
   while (!tx_.empty()) {
-    iovec iov[2];
-    msghdr msg{};
-    msg.msg_iov = iov;
-    msg.msg_iovlen = static_cast<std::size_t>(tx_.peek_front(iov));
-    ssize_t n = -1;
-    // a pending ICMP error is reported once by the next send; try that frame again
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      n = sendmsg(fd_, &msg, MSG_NOSIGNAL);
-      if (n >= 0 || (errno != EINTR && errno != ECONNREFUSED)) break;
-      if (errno == ECONNREFUSED) ++stats_.tx_errors;
+    const std::size_t n = tx_.peek_frames(iov, counts, kBatch);
+    for (std::size_t i = 0; i < n; ++i) {
+      msgs[i] = {};
+      msgs[i].msg_hdr.msg_iov = iov + 2 * i;
+      msgs[i].msg_hdr.msg_iovlen = static_cast<std::size_t>(counts[i]);
     }
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      arm_write(true);
-      return;
-    }
-    if (n < 0) {
+    const int sent = sendmmsg(fd_, msgs, static_cast<unsigned>(n), MSG_NOSIGNAL);
+    if (sent < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        arm_write(true);
+        return;
+      }
+      // a pending ICMP error is reported once by the next send; try that frame again
+      if (errno == ECONNREFUSED) {
+        ++stats_.tx_errors;
+        if (++refused_retries < 3) continue;
+      }
+      // the front frame failed: count it, drop it, go on with the rest
       ++stats_.tx_errors;
       ++stats_.tx_discarded;
-    } else {
-      stats_.tx_bytes += static_cast<std::uint64_t>(n);
-      ++stats_.tx_frames;
+      tx_.pop();
+      refused_retries = 0;
+      continue;
     }
-    tx_.pop();
+    refused_retries = 0;
+    for (int i = 0; i < sent; ++i) {
+      stats_.tx_bytes += msgs[i].msg_len;
+      ++stats_.tx_frames;
+      tx_.pop();
+    }
   }
   arm_write(false);
 }

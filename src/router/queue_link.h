@@ -6,9 +6,15 @@
 // sends to that autopilot come back the same way. Neither side blocks:
 // a full queue drops the frame and counts it.
 //
+// Wake-up: with a Doorbell set, post() rings it when it finds the bell
+// quiet, so the router thread sleeps until there is traffic instead of
+// polling; a burst of posts rings once (the router thread quiets the bell
+// before it drains, so a post after that rings again and nothing waits).
+//
 // Thread safety: the router thread calls send_frame() and drain(); the peer
 // thread calls post() and pop_outgoing(). Nothing else is shared.
 
+#include <atomic>
 #include <cstddef>
 
 #include "common/spsc_queue.h"
@@ -17,6 +23,25 @@
 #include "router/router.h"
 
 namespace hilsim::router {
+
+// shared by many QueueLinks; ring() wakes the router thread (e.g. an eventfd write)
+class Doorbell {
+ public:
+  virtual ~Doorbell() = default;
+  // peer thread: rings only when the bell is quiet (one wake-up per burst)
+  void press() {
+    if (!pressed_.exchange(true, std::memory_order_acq_rel)) ring();
+  }
+  // router thread: before draining; a press after this rings again
+  void quiet() { pressed_.store(false, std::memory_order_release); }
+  bool pressed() const { return pressed_.load(std::memory_order_acquire); }
+
+ protected:
+  virtual void ring() = 0;
+
+ private:
+  std::atomic<bool> pressed_{false};
+};
 
 class QueueLink final : public Link {
  public:
@@ -45,8 +70,11 @@ class QueueLink final : public Link {
       item.rx_ns = rx_ns;
     });
     if (!ok) ++post_dropped_;
+    if (doorbell_) doorbell_->press();
     return ok;
   }
+  // before the peer thread starts: the bell post() presses (not owned)
+  void set_doorbell(Doorbell* bell) { doorbell_ = bell; }
   // peer thread: the next frame the router sent, or nullptr; call pop_outgoing() when done
   const mavlink::Frame* peek_outgoing() { return to_peer_.front(); }
   void pop_outgoing() { to_peer_.pop(); }
@@ -61,6 +89,7 @@ class QueueLink final : public Link {
   SpscQueue<mavlink::Frame> to_peer_;
   SpscQueue<Item> from_peer_;
   std::uint64_t post_dropped_ = 0;
+  Doorbell* doorbell_ = nullptr;
 };
 
 }  // namespace hilsim::router

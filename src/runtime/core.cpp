@@ -1,5 +1,6 @@
 #include "runtime/core.h"
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -76,6 +77,7 @@ std::shared_ptr<world::World> make_world(const Scenario& sc, std::vector<sim::Co
 
 FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options)
     : scenario_(scenario), options_(options) {
+  const TimeNs t_build_ns = io::monotonic_now_ns();
   SessionOptions so;
   so.speed = options_.speed.value_or(scenario_.speed);
   so.duration_s = options_.duration_s.value_or(scenario_.duration_s);
@@ -196,8 +198,9 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   for (const std::string& spec : scenario_.endpoints) endpoint_ports_.push_back(gs_->add_endpoint(spec));
   for (auto& shard : shards_)
     for (VehicleSession* s : shard->sessions()) {
-      // PX4 SITL serves its own MAVLink: the router stays out of its way
-      if (!s->config().link.route_mavlink) continue;
+      // PX4 SITL serves its own MAVLink: the router stays out of its way;
+      // an engine-only vehicle past system id 255 has no MAVLink identity
+      if (!s->config().link.route_mavlink || s->config().sysid == 0) continue;
       // an autopilot hears ground stations and companions, not the other
       // vehicles' telemetry (as each PX4 instance's own links)
       for (const auto& other : sessions_)
@@ -211,6 +214,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         gs_->add_endpoint(s->config().companion, a);
       }
     }
+  build_s_ = ns_to_s(io::monotonic_now_ns() - t_build_ns);
 }
 
 FrameworkCore::~FrameworkCore() { stop(); }
@@ -218,6 +222,19 @@ FrameworkCore::~FrameworkCore() { stop(); }
 double FrameworkCore::elapsed_s() const { return ns_to_s(io::monotonic_now_ns() - t_start_ns_); }
 
 namespace {
+
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
 
 void sleep_until(TimeNs t_ns) {
   timespec ts{static_cast<time_t>(t_ns / kNsPerS), static_cast<long>(t_ns % kNsPerS)};
@@ -234,6 +251,7 @@ VehicleSession* FrameworkCore::session(const std::string& name) const {
 
 void FrameworkCore::start() {
   t_start_ns_ = io::monotonic_now_ns();
+  cpu_at_start_s_ = process_cpu_s();
   if (options_.world) {
     // the SE thread: poses out, reactions in, through latest-value mailboxes
     for (std::size_t i = 0; i < sessions_.size(); ++i) {
@@ -292,7 +310,7 @@ void FrameworkCore::wait() {
       for (auto& s : shards_) all = all && s->all_finished();
       if (all) break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // prints and the end check; nothing here is timed
   }
 }
 
@@ -307,6 +325,7 @@ void FrameworkCore::stop() {
   gs_->request_stop();
   gs_->join();
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
+  run_cpu_s_ = process_cpu_s() - cpu_at_start_s_;
   if (!options_.timing_dir.empty()) {
     mkdir(options_.timing_dir.c_str(), 0755);
     for (auto& s : sessions_) {
@@ -331,6 +350,16 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                  static_cast<unsigned long long>(st.stale_actuators), static_cast<unsigned long long>(st.to_router),
                  static_cast<unsigned long long>(st.from_router));
   }
+  // what the run cost: a user sizing a machine reads this line
+  double vehicle_sim_s = 0;
+  for (const auto& s : sessions_) vehicle_sim_s += ns_to_s(s->vehicle().time_ns());
+  const double vehicles = static_cast<double>(sessions_.size());
+  std::fprintf(out,
+               "  resources: start-up %.2f s (vehicles built, links bound), CPU %.2f s in the run = %.1f %% of a "
+               "core, %.3f ms per vehicle per simulated second; peak memory %.0f MiB (%.0f KiB / vehicle)\n",
+               build_s_, run_cpu_s_, wall_s_ > 0 ? 100.0 * run_cpu_s_ / wall_s_ : 0.0,
+               vehicle_sim_s > 0 ? 1e3 * run_cpu_s_ / vehicle_sim_s : 0.0, peak_rss_mib(),
+               vehicles > 0 ? peak_rss_mib() * 1024.0 / vehicles : 0.0);
   if (cameras_) {
     std::fprintf(out, "  cameras (rendered by %s):\n", cameras_->gl_renderer().c_str());
     for (std::size_t v = 0; v < sessions_.size(); ++v)

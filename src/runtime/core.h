@@ -55,6 +55,7 @@ class FrameworkCore {
 
   void print_summary(std::FILE* out) const;
   const std::vector<std::unique_ptr<VehicleSession>>& sessions() const { return sessions_; }
+  const std::vector<std::unique_ptr<Shard>>& shards() const { return shards_; }
   // the local port of the scenario's i-th router endpoint (ground_stations first, then endpoints):
   // the OS's pick for a `udp-server:HOST:0`; 0 for one without a port of its own
   std::uint16_t endpoint_port(std::size_t i) const { return i < endpoint_ports_.size() ? endpoint_ports_[i] : 0; }
@@ -66,7 +67,7 @@ class FrameworkCore {
   // the same, for the one thread that drives the driven objects (the web view)
   world::World* mutable_world() { return world_.get(); }
   const CameraService* cameras() const { return cameras_.get(); }
-  // log the vehicles' collision events (wait() does this every 5 ms)
+  // log the vehicles' collision events (wait() does this every 50 ms)
   void drain_collision_events();
   // what the router hears each vehicle say (armed, mode, battery, GPS, texts), in session order
   TelemetryBoard& telemetry() { return *telemetry_; }
@@ -92,6 +93,8 @@ class FrameworkCore {
   bool started_ = false, stopped_ = false;
   TimeNs t_start_ns_ = 0;
   double wall_s_ = 0;
+  double build_s_ = 0;  // the constructor: vehicles built, links bound (start-up time)
+  double cpu_at_start_s_ = 0, run_cpu_s_ = 0;  // the process's CPU, from start() to stop()
 };
 
 // one vehicle as the scenario describes it (model, pose, environment, sensors)

@@ -2,9 +2,13 @@
 // The ground-station thread (paper Fig. 8): the Data Router for everything
 // that is not HIL traffic. It owns the router, the ground-station,
 // companion and extra endpoints (on its own reactor) and one QueueLink per
-// vehicle; periodically (every period_ns) it routes what the vehicles'
-// autopilots said and wakes the shards whose autopilots got frames. HIL
-// traffic never passes here, so it never waits behind telemetry.
+// vehicle. It sleeps until there is traffic: a vehicle's post rings the
+// links' doorbell (an eventfd), and the thread routes what the vehicles'
+// autopilots said -- at once, or, when it routed less than period_ns ago,
+// at that mark (bursts from many vehicles cost one pass per period) -- and
+// wakes the shards whose autopilots got frames. An idle ground station
+// does not wake. HIL traffic never passes here, so it never waits behind
+// telemetry.
 //
 // Thread safety: construct and attach on the main thread before start();
 // then everything runs on the ground-station thread.
@@ -15,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/event_notifier.h"
 #include "io/reactor.h"
 #include "router/endpoint_link.h"
 #include "router/queue_link.h"
@@ -26,7 +31,7 @@
 namespace hilsim::runtime {
 
 struct GroundStationOptions {
-  TimeNs period_ns = 1 * kNsPerMs;
+  TimeNs period_ns = 1 * kNsPerMs;  // at most one routing pass per period (the latency bound under load)
   bool realtime = true;
   std::string tlog;  // write every routed frame here when set
 };
@@ -51,9 +56,21 @@ class GroundStation {
   // after join(): router and endpoint statistics
   std::string format_stats() const;
   const router::Router& router() const { return router_; }
+  // routing passes run so far (how often the thread woke to route); any thread
+  std::uint64_t passes() const { return passes_.load(std::memory_order_relaxed); }
 
  private:
-  void tick();
+  class Bell final : public router::Doorbell {
+   public:
+    void bind(io::EventNotifier& n) { notifier_ = &n; }
+
+   private:
+    void ring() override { notifier_->notify(); }
+    io::EventNotifier* notifier_ = nullptr;
+  };
+  void on_bell();
+  void pass();
+  void wake_shards();
 
   GroundStationOptions options_;
   io::Reactor reactor_;
@@ -67,6 +84,12 @@ class GroundStation {
     std::uint64_t tx_seen;
   };
   std::vector<VehicleLink> vehicles_;
+  Bell bell_;
+  std::unique_ptr<io::EventNotifier> notifier_;
+  io::TimerId pass_timer_ = io::kNoTimer;
+  bool pass_armed_ = false;
+  TimeNs last_pass_ns_ = 0;
+  std::atomic<std::uint64_t> passes_{0};
   std::thread thread_;
   std::atomic<bool> stop_{false};
 };

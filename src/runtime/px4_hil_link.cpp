@@ -83,6 +83,9 @@ void Px4HilLink::on_frame(const mavlink::Frame& f, TimeNs rx_ns) {
 }
 
 int Px4HilLink::send_sensors(const SensorExchange& x) {
+  if (!link_) return 0;
+  // the exchange's messages leave in one write (TCP, serial) or one sendmmsg (UDP)
+  io::TxBatch batch(link_->endpoint());
   int refused = 0;
   auto out = [&](const mavlink::Frame& f) {
     if (!send(f)) ++refused;

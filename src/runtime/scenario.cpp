@@ -233,9 +233,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       if (vc.world_sensors.defined() && !root.has("world"))
         v["world_sensors"].fail("world sensors need a world: add a 'world:' section");
       vc.companion = v.get_string("companion", "udp:127.0.0.1:" + std::to_string(14540 + vc.instance));
-      if (vc.sysid > 255) v.fail("fleet numbering runs past system id 255");
+      if (vc.sysid > 255 && vc.link.kind == LinkKind::kNone && vc.cameras.empty() && !vc.world_sensors.defined()) {
+        // an engine-only vehicle speaks no MAVLink: past 255 it has no system id and stays off the router
+        vc.sysid = 0;
+      } else if (vc.sysid > 255) {
+        v.fail(
+            "fleet numbering runs past system id 255 (only engine-only vehicles -- link: {kind: none}, no "
+            "cameras or world sensors -- may go past it)");
+      }
       if (!names.insert(vc.name).second) v.fail("duplicate vehicle name '" + vc.name + "'");
-      if (!sysids.insert(vc.sysid).second)
+      if (vc.sysid != 0 && !sysids.insert(vc.sysid).second)
         v.fail("duplicate system id " + std::to_string(vc.sysid) + " (vehicle '" + vc.name + "')");
       if (vc.link.port != 0 && !ports.insert(vc.link.port).second)
         v.fail("duplicate simulator port " + std::to_string(vc.link.port) + " (vehicle '" + vc.name + "')");

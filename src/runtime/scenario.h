@@ -63,7 +63,7 @@ struct LinkConfig {
 struct VehicleConfig {
   std::string name;
   int instance = 0;  // PX4 -i N
-  int sysid = 1;  // N + 1 unless given
+  int sysid = 1;  // N + 1 unless given; 0 for an engine-only vehicle past 255 (no MAVLink identity)
   std::string model = "x500";  // preset name or path
   Pose pose;
   std::optional<SyncMode> sync;  // overrides the scenario's

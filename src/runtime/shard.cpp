@@ -18,6 +18,10 @@ void sleep_until_ns(TimeNs t_ns) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
+// shorter quiet spans are not worth a sleep; longer ones are slept in pieces (stop requests)
+constexpr TimeNs kMinQuietSleepNs = 20 * kNsPerUs;
+constexpr TimeNs kMaxQuietSleepNs = 50 * kNsPerMs;
+
 }  // namespace
 
 Shard::Shard(ShardOptions options, std::vector<VehicleSession*> sessions)
@@ -70,9 +74,33 @@ void Shard::run() {
   }
   if (options_.busy_poll) {
     while (!stop_.load(std::memory_order_acquire)) reactor_.run_once(0);
-  } else {
-    while (!stop_.load(std::memory_order_acquire)) reactor_.run_once(100);
+    return;
   }
+  while (!stop_.load(std::memory_order_acquire)) {
+    // every session held by its speed cap: sleep to the first one's mark and
+    // read what came then -- one wake-up per exchange, not one for the
+    // answer and one for the pacing timer (jMAVSim's fixed-rate loop does the same)
+    const TimeNs quiet = quiet_until_ns();
+    const TimeNs now = io::monotonic_now_ns();
+    if (quiet > now + kMinQuietSleepNs) {
+      sleep_until_ns(std::min(quiet, now + kMaxQuietSleepNs));
+      reactor_.run_once(0);
+      quiet_sleeps_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      reactor_.run_once(100);
+    }
+  }
+}
+
+TimeNs Shard::quiet_until_ns() const {
+  TimeNs first = 0;
+  for (const VehicleSession* s : sessions_) {
+    if (s->finished()) continue;
+    const TimeNs t = s->quiet_until_ns();
+    if (t == 0) return 0;
+    if (first == 0 || t < first) first = t;
+  }
+  return first;
 }
 
 void Shard::run_periodic() {

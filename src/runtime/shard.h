@@ -9,7 +9,9 @@
 // actuator message is parsed and triggers the step and the sensor reply on
 // the same thread — no hand-off between an inflow and a sim thread, which
 // is where latency would come from. Optionally the thread busy-polls
-// instead of blocking (lowest latency, one core per shard).
+// instead of blocking (lowest latency, one core per shard). When every
+// session is held by a lockstep speed cap, the thread sleeps to the first
+// one's mark instead (see VehicleSession::quiet_until_ns).
 // Periodic shards (simulator-driven): an absolute-time loop
 // (clock_nanosleep TIMER_ABSTIME to shortly before the deadline, then a
 // short spin) ticks each vehicle at its exchange period and serves its
@@ -60,10 +62,13 @@ class Shard {
   double mean_lateness_us() const;
   double max_lateness_us() const;
   std::uint64_t overruns() const { return overruns_.load(); }
+  // event shards: sleeps taken because every session was held by its speed cap
+  std::uint64_t quiet_sleeps() const { return quiet_sleeps_.load(std::memory_order_relaxed); }
 
  private:
   void run();
   void run_periodic();
+  TimeNs quiet_until_ns() const;
 
   ShardOptions options_;
   std::vector<VehicleSession*> sessions_;
@@ -75,6 +80,7 @@ class Shard {
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::int64_t> lateness_sum_ns_{0}, lateness_max_ns_{0};
   std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> quiet_sleeps_{0};
 };
 
 }  // namespace hilsim::runtime

@@ -37,13 +37,22 @@ LockstepConfig lockstep_config(const VehicleConfig& config, TimeNs exchange_peri
 
 }  // namespace
 
+namespace {
+// the router queues hold whole frames (~300 bytes each way): an engine-only
+// vehicle, which says nothing on MAVLink, does not need room for bursts
+std::size_t router_queue_frames(const VehicleConfig& c) {
+  const bool talks = c.link.kind != LinkKind::kNone || !c.cameras.empty() || c.world_sensors.defined();
+  return talks ? 1024 : 16;
+}
+}  // namespace
+
 VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim::Vehicle> vehicle,
                                const SessionOptions& options)
     : config_(config),
       options_(options),
       vehicle_(std::move(vehicle)),
       link_(make_autopilot_link(config, vehicle_->model().actuator_count())),
-      router_link_(config.name, 1024),
+      router_link_(config.name, router_queue_frames(config)),
       timing_(options.timing_rows),
       truth_(options.truth_rows),
       exchange_period_ns_(exchange_period_for(config, options, *vehicle_)),
@@ -272,6 +281,14 @@ void VehicleSession::step_or_hold() {
   paced_exchange_ = resumed;  // after a pause, L_sim counts from the release too
   exchange();
   paced_exchange_ = false;
+}
+
+TimeNs VehicleSession::quiet_until_ns() const {
+  if (options_.sync != SyncMode::kLockstep || finished() || holding_ || lockstep_.state() != LinkState::kLocked)
+    return 0;
+  const double speed = control_.speed.load(std::memory_order_relaxed);
+  if (speed <= 0 || speed != applied_speed_ || control_.paused.load(std::memory_order_relaxed)) return 0;
+  return lockstep_.due_ns(speed);
 }
 
 void VehicleSession::apply_controls() {

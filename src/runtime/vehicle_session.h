@@ -108,6 +108,12 @@ class VehicleSession final : private AutopilotLinkListener {
   // write what the router queued for the autopilot
   void drain_from_router();
   void note_refused_clients();
+  // lockstep under a speed cap: the wall time before which this session will
+  // not exchange, whatever arrives (the cap holds the next exchange till then);
+  // 0 when it may have to act on input at any moment. A shard whose sessions
+  // are all quiet sleeps to that time and then reads what came, instead of
+  // waking once for the autopilot's answer and again for the pacing timer.
+  TimeNs quiet_until_ns() const;
 
   const std::string& name() const { return config_.name; }
   const VehicleConfig& config() const { return config_; }

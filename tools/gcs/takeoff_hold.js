@@ -7,11 +7,18 @@
 // HOME_POSITION the vehicle reports (a home move shifts relative_alt).
 // Prints one JSON line: the altitude's min / max / mean over the hold window
 // and the number of home changes.
+// With --cpu NAME=PID[,NAME=PID...] it also measures, from the moment the
+// hold window opens, each process's CPU (utime + stime from /proc/PID/stat)
+// over --cpu-window wall seconds against the vehicle's clock: CPU % of one
+// core, real-time factor, and CPU % per simulated second (the figure the
+// lean-exchange benchmark compares between simulators).
 //
 //   node takeoff_hold.js [--port 14550] [--sysid 1] [--settle 10] [--hold 60] [--timeout 300]
+//                        [--cpu sim=PID,px4=PID] [--cpu-window 20]
 // --settle: sim seconds after the takeoff command before the window opens
 // --hold:   sim seconds of the window
 const dgram = require('dgram');
+const fs = require('fs');
 const { PassThrough } = require('stream');
 const { loadMavlink, options } = require('./gcs_common');
 const mavlink = loadMavlink();
@@ -23,6 +30,27 @@ const sysid = Number(opt('sysid', 1));
 const settleS = Number(opt('settle', 10));
 const holdS = Number(opt('hold', 60));
 const timeoutS = Number(opt('timeout', 300));
+const cpuPids = String(opt('cpu', '')).split(',').filter((x) => x).map((x) => {
+  const [name, pid] = x.split('=');
+  if (!name || !/^[0-9]+$/.test(pid || '')) throw new Error(`takeoff_hold: --cpu: expected NAME=PID, got '${x}'`);
+  return { name, pid: Number(pid) };
+});
+const cpuWindowS = Number(opt('cpu-window', 20));
+const clkTck = 100;  // USER_HZ on Linux
+
+// utime + stime of a process (all its threads), in seconds; null when it is gone
+function cpuSeconds(pid) {
+  try {
+    const stat = fs.readFileSync(`/proc/${pid}/stat`, 'utf8');
+    const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');  // fields from 3 (state) on
+    return (Number(f[11]) + Number(f[12])) / clkTck;  // fields 14 and 15
+  } catch (e) {
+    return null;
+  }
+}
+function cpuSnapshot() {
+  return { wall: Number(process.hrtime.bigint()) / 1e9, simMs: s.lastMs, cpu: cpuPids.map((p) => cpuSeconds(p.pid)) };
+}
 
 const sock = dgram.createSocket('udp4');
 let peer = null;
@@ -71,7 +99,10 @@ function onPacket(packet) {
       if (s.tTakeoffMs !== null) {
         const t = (m.timeBootMs - s.tTakeoffMs) / 1000;
         if (t >= settleS && t <= settleS + holdS) s.samples.push(rel);
-        if (t > settleS + holdS) finish(0);
+        if (t >= settleS && cpuPids.length && !s.cpu0) s.cpu0 = cpuSnapshot();
+        const cpuDone = !cpuPids.length || (s.cpu0 && cpuSnapshot().wall - s.cpu0.wall >= cpuWindowS);
+        if (cpuDone && cpuPids.length && !s.cpu1) s.cpu1 = cpuSnapshot();
+        if (t > settleS + holdS && cpuDone) finish(0);
       }
       break;
     }
@@ -98,10 +129,22 @@ function finish(code) {
   const n = s.samples.length;
   const mean = n ? s.samples.reduce((a, b) => a + b, 0) / n : null;
   const r = (x) => (x === null ? null : Number(x.toFixed(3)));
+  const cpu = {};
+  if (s.cpu0 && s.cpu1) {
+    const wall = s.cpu1.wall - s.cpu0.wall;
+    const sim = (s.cpu1.simMs - s.cpu0.simMs) / 1000;
+    cpu.window_wall_s = r(wall);
+    cpu.rtf = r(sim / wall);
+    cpuPids.forEach((p, i) => {
+      const used = s.cpu0.cpu[i] !== null && s.cpu1.cpu[i] !== null ? s.cpu1.cpu[i] - s.cpu0.cpu[i] : null;
+      cpu[p.name] = used === null ? null : { cpu_pct: r((100 * used) / wall), cpu_pct_per_sim_s: r((100 * used) / sim) };
+    });
+  }
   process.stdout.write(JSON.stringify({
     sysid, samples: n, hold_window_s: holdS,
     alt_min_m: n ? r(Math.min(...s.samples)) : null, alt_max_m: n ? r(Math.max(...s.samples)) : null, alt_mean_m: r(mean),
     home_changes: Math.max(s.homes.length - 1, 0), homes: s.homes.map((h) => ({ t_s: r(h.t_s), alt_m: r(h.alt) })),
+    ...(cpuPids.length ? { cpu } : {}),
   }) + '\n');
   sock.close();
   process.exit(code === 0 && n > 0 ? 0 : 1);

@@ -82,6 +82,39 @@ TEST(Tcp, ServerWithTwoClientsDataBothWays) {
   EXPECT_EQ(a.connections_made(), 1u);
 }
 
+TEST(Tcp, ABatchHoldsEveryClientsWritesUntilItEnds) {
+  Reactor reactor;
+  TcpServerEndpoint server(reactor, "srv", "127.0.0.1", 0);
+  TcpClientEndpoint a(reactor, "a", "127.0.0.1", server.local_port());
+  TcpClientEndpoint b(reactor, "b", "127.0.0.1", server.local_port());
+  Text a_in, b_in;
+  a.set_receiver(a_in.receiver());
+  b.set_receiver(b_in.receiver());
+  ASSERT_TRUE(run_until(reactor, [&] { return a.connected() && b.connected() && server.client_count() == 2; }));
+  {
+    TxBatch batch(server);
+    ASSERT_TRUE(server.send(bytes("one,"), 4));
+    ASSERT_TRUE(server.send(bytes("two,"), 4));
+    ASSERT_TRUE(server.send(bytes("three"), 5));
+    EXPECT_EQ(server.stats().tx_frames, 0u);
+    run_until(
+        reactor, [] { return false; }, 20 * kNsPerMs);
+    EXPECT_TRUE(a_in.text.empty() && b_in.text.empty()) << "a corked server wrote before the batch ended";
+  }
+  EXPECT_EQ(server.stats().tx_frames, 6u);  // three frames to each client, written at the batch's end
+  ASSERT_TRUE(run_until(reactor, [&] { return a_in.text.size() == 13 && b_in.text.size() == 13; }));
+  EXPECT_EQ(a_in.text, "one,two,three");
+  EXPECT_EQ(b_in.text, "one,two,three");
+  // a client's own batch, the same
+  {
+    TxBatch batch(a);
+    ASSERT_TRUE(a.send(bytes("x"), 1));
+    EXPECT_EQ(a.tx_queue_depth(), 1u);
+  }
+  EXPECT_EQ(a.tx_queue_depth(), 0u);
+  EXPECT_EQ(a.stats().tx_frames, 1u);
+}
+
 TEST(Tcp, DisconnectedClientIsRemovedCleanly) {
   Reactor reactor;
   TcpServerEndpoint server(reactor, "srv", "127.0.0.1", 0);

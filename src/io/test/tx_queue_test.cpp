@@ -77,6 +77,37 @@ TEST(TxQueue, FramesSurviveWrapAround) {
   EXPECT_TRUE(q.empty());
 }
 
+TEST(TxQueue, PeekFramesGivesEachQueuedFrameWholeAcrossTheWrap) {
+  TxQueue q(8, 64);
+  std::vector<std::vector<std::uint8_t>> expected;
+  std::uint8_t seed = 0;
+  for (int round = 0; round < 100; ++round) {
+    // fill, then read the whole queue in batches of 3 as a sendmmsg writer does
+    for (;;) {
+      auto f = pattern(5 + static_cast<std::size_t>(round * 11 + seed) % 19, seed);
+      if (!q.push(f.data(), f.size())) break;
+      expected.push_back(f);
+      ++seed;
+    }
+    while (!q.empty()) {
+      iovec iov[6];
+      int counts[3];
+      const std::size_t n = q.peek_frames(iov, counts, 3);
+      ASSERT_EQ(n, std::min<std::size_t>(3, q.frames()));
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_GE(counts[i], 1);
+        ASSERT_LE(counts[i], 2);
+        ASSERT_EQ(gather(iov + 2 * i, counts[i]), expected[i]);
+      }
+      for (std::size_t i = 0; i < n; ++i) q.pop();
+      expected.erase(expected.begin(), expected.begin() + static_cast<std::ptrdiff_t>(n));
+    }
+  }
+  iovec iov[2];
+  int count = 0;
+  EXPECT_EQ(q.peek_frames(iov, &count, 1), 0u);
+}
+
 TEST(TxQueue, PartialConsumeKeepsTheRestOfTheFrontFrame) {
   TxQueue q(8, 50);
   const auto a = pattern(20, 10);

@@ -87,6 +87,38 @@ TEST(Udp, ClientRoundTripKeepsDatagramBoundaries) {
   EXPECT_EQ(client.stats().rx_bytes, 1201u);
 }
 
+TEST(Udp, CorkedClientSendsTheBatchAtUncorkAsSeparateDatagrams) {
+  Reactor reactor;
+  UdpServerEndpoint server(reactor, "srv", "127.0.0.1", 0);
+  Inbox in;
+  server.set_receiver(in.receiver());
+  UdpClientEndpoint client(reactor, "cli", "127.0.0.1", server.local_port());
+  // more than one sendmmsg's worth, of different sizes, in order
+  std::vector<std::string> sent;
+  for (int i = 0; i < 40; ++i) sent.push_back(std::to_string(i) + std::string(static_cast<std::size_t>(i * 7), 'q'));
+  {
+    TxBatch batch(client);
+    {
+      TxBatch nested(client);  // nesting: only the outer end writes
+      for (const auto& s : sent) ASSERT_TRUE(client.send(bytes(s), s.size()));
+    }
+    EXPECT_EQ(client.stats().tx_frames, 0u);
+    EXPECT_EQ(client.tx_queue_depth(), sent.size());
+    run_until(
+        reactor, [] { return false; }, 20 * kNsPerMs);
+    EXPECT_TRUE(in.datagrams.empty()) << "a corked endpoint wrote before uncork";
+  }
+  EXPECT_EQ(client.tx_queue_depth(), 0u);
+  ASSERT_TRUE(run_until(reactor, [&] { return in.datagrams.size() == sent.size(); }));
+  EXPECT_EQ(in.datagrams, sent);
+  EXPECT_EQ(client.stats().tx_frames, sent.size());
+  // after the batch, sends go out at once again
+  ASSERT_TRUE(client.send(bytes("after"), 5));
+  EXPECT_EQ(client.tx_queue_depth(), 0u);
+  ASSERT_TRUE(run_until(reactor, [&] { return in.datagrams.size() == sent.size() + 1; }));
+  EXPECT_EQ(in.datagrams.back(), "after");
+}
+
 TEST(Udp, NewPeerBeyondTheLimitReplacesTheLeastRecentlySeen) {
   Reactor reactor;
   EndpointConfig cfg;

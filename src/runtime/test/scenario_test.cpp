@@ -90,6 +90,19 @@ TEST(Scenario, BadFilesNameFileLineAndKey) {
   EXPECT_NE(e.find("ground truth"), std::string::npos) << e;
 }
 
+TEST(Scenario, EngineOnlyFleetsMayPassSystemId255AndOthersMayNot) {
+  const Scenario sc =
+      parse_scenario("vehicles:\n  - {name: e, count: 1000, companion: none, link: {kind: none}}\n", "fleet.yaml");
+  ASSERT_EQ(sc.vehicles.size(), 1000u);
+  EXPECT_EQ(sc.vehicles[254].sysid, 255);
+  EXPECT_EQ(sc.vehicles[255].sysid, 0);  // no MAVLink identity: kept off the router
+  EXPECT_EQ(sc.vehicles[999].sysid, 0);
+  EXPECT_EQ(sc.vehicles[999].name, "e1000");
+  // vehicles that speak MAVLink cannot
+  const std::string e = error_of("vehicles:\n  - {name: v, count: 300, link: {kind: px4-sitl, port: any}}\n");
+  EXPECT_NE(e.find("past system id 255"), std::string::npos) << e;
+}
+
 TEST(Scenario, AnyPortLeavesThePortToTheOs) {
   const Scenario sc =
       parse_scenario("vehicles:\n  - {name: v, count: 3, link: {kind: px4-sitl, port: any}}\n", "a.yaml");
