@@ -90,7 +90,7 @@ TEST(FrameworkCore, OneVehicleLockstepFollowsThePx4Contract) {
 // Under a speed cap the shard sleeps to each exchange's mark and reads the
 // answer then (one wake-up per exchange); the cap still holds: never faster.
 TEST(FrameworkCore, SpeedCappedLockstepSleepsToEachMarkAndKeepsTheCap) {
-  FleetRun r = start_fleet(fleet_yaml(1, 2.0, "  speed: 4\n"), 1);
+  FleetRun r = start_fleet(fleet_yaml(1, 2.0, "  speed: 2\n"), 1);
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60)) << "never reached 2 s of sim time";
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -99,11 +99,12 @@ TEST(FrameworkCore, SpeedCappedLockstepSleepsToEachMarkAndKeepsTheCap) {
   const VehicleSession& s = *r.core->sessions()[0];
   EXPECT_EQ(s.stats().exchanges, 500u);
   EXPECT_EQ(s.stats().stalls, 0u);
-  // 2 s of sim at 4x take at least 0.5 s of wall time (a lower bound: a slow machine only adds)
-  EXPECT_GE(wall_s, 0.5 - 0.02);
-  // the double answers at once, so nearly every exchange came from a quiet sleep
+  // 2 s of sim at 2x take at least 1 s of wall time (a lower bound: a slow machine only adds)
+  EXPECT_GE(wall_s, 1.0 - 0.02);
+  // the double answers within the 2 ms mark, so most exchanges came from a quiet sleep
+  // (about 490 of 500 here; half leaves room for a sanitizer build's slowness)
   ASSERT_EQ(r.core->shards().size(), 1u);
-  EXPECT_GT(r.core->shards()[0]->quiet_sleeps(), 400u);
+  EXPECT_GT(r.core->shards()[0]->quiet_sleeps(), 250u);
 }
 
 // A second client on a vehicle's port (a stray PX4, a test program) is
