@@ -10,7 +10,7 @@
 //                                  every HIL_SENSOR at once (as PX4 SITL does): the PX4-less twin of
 //                                  scripts/bench_px4_cpu.sh
 //
-//   hilsim-bench-core [--seconds S] [--out DIR]
+//   hilsim-bench-core [--seconds S] [--out DIR] [--spin-us US] [--only lsim|tsns|lockstep|cpu]
 // With --out, writes board_<vehicle>.csv timing logs per case (for `hilsim report`).
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -186,9 +186,11 @@ class Boards {
   std::atomic<bool> stop_{false};
 };
 
+double g_spin_us = 100;  // --spin-us: the simulator-driven loop's spin before each deadline
+
 std::string scenario_yaml(int n, const char* sync, const char* executor, int port, double duration, double speed = 0) {
-  return std::string("scenario:\n  name: bench\n  realtime: true\n  speed: ") + std::to_string(speed) +
-         "\n  sync: " + sync + "\n  executor: " + executor +
+  return std::string("scenario:\n  name: bench\n  realtime: true\n  spin_us: ") + std::to_string(g_spin_us) +
+         "\n  speed: " + std::to_string(speed) + "\n  sync: " + sync + "\n  executor: " + executor +
          "\n  shards: 2\n  duration_s: " + std::to_string(duration) +
          "\nground_stations: []\nvehicles:\n  - name: v\n    model: x500\n    count: " + std::to_string(n) +
          "\n    companion: none\n    sensors: {gps: {rate_hz: 10}}\n    link: {kind: px4-sitl, port: " +
@@ -242,31 +244,41 @@ CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mod
 
 int main(int argc, char** argv) {
   double seconds = 20;
-  std::string out;
+  std::string out, only;  // --only lsim|tsns|lockstep|cpu
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--seconds"))
       seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--out"))
       out = argv[++i];
+    else if (!std::strcmp(argv[i], "--spin-us"))
+      g_spin_us = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--only"))
+      only = argv[++i];
   }
+  const auto want = [&](const char* part) { return only.empty() || only == part; };
   const int port = 61000;  // above the ephemeral port range
   std::printf("# hilsim framework-core timing (loopback TCP, emulated boards on one thread)\n\n");
   std::printf(
       "| measure | vehicles | mean ms | std ms | p50 ms | p99 ms | max ms | samples "
       "|\n|---|---|---|---|---|---|---|---|\n");
   for (int n : {1, 3, 15}) {
+    if (!want("lsim")) break;
     const CaseResult r = run_case(n, "board-driven", "threads", BoardMode::kBoardDriven, seconds, port, out,
                                   "board_driven_" + std::to_string(n));
     print_row("L_sim board-driven", n, r.latency_us, 50);
   }
-  for (int n : {1, 15}) {
-    const CaseResult r = run_case(n, "simulator-driven", "threads", BoardMode::kPassive, seconds, port, out,
-                                  "simulator_driven_" + std::to_string(n));
-    print_row("T_sns simulator-driven (4 ms)", n, r.tsns_us, 50);
+  for (auto [n, executor] : {std::pair{1, "threads"}, std::pair{15, "threads"}, std::pair{15, "sharded"}}) {
+    if (!want("tsns")) break;
+    const std::string ex = executor;
+    const CaseResult r = run_case(n, "simulator-driven", executor, BoardMode::kPassive, seconds, port, out,
+                                  "simulator_driven_" + std::to_string(n) + (ex == "sharded" ? "_sharded" : ""));
+    print_row(ex == "sharded" ? "T_sns simulator-driven (4 ms), 2 shards" : "T_sns simulator-driven (4 ms)", n,
+              r.tsns_us, 50);
   }
   std::printf(
       "\n| lockstep case | vehicles | sim s | wall s | real-time factor (per vehicle) |\n|---|---|---|---|---|\n");
   for (auto [n, executor] : {std::pair{1, "threads"}, std::pair{15, "threads"}, std::pair{100, "sharded"}}) {
+    if (!want("lockstep")) break;
     const double sim_seconds = n == 1 ? 60.0 : 10.0;
     const CaseResult r = run_case(n, "lockstep", executor, BoardMode::kLockstepEcho, sim_seconds, port, "", "");
     std::printf("| %s | %d | %.1f | %.2f | %.1fx |\n", executor, n, r.sim_s, r.wall_s, r.sim_s / r.wall_s);
@@ -276,6 +288,7 @@ int main(int argc, char** argv) {
       "\n| lockstep CPU, 1 vehicle, board answers at once | speed cap | real-time factor | core CPU %% of a core | "
       "core CPU %% per simulated second |\n|---|---|---|---|---|\n");
   for (double speed : {1.0, 8.0, 0.0}) {
+    if (!want("cpu")) break;
     const double sim_seconds = speed == 1.0 ? std::min(seconds, 20.0) : 60.0;
     const CaseResult r =
         run_case(1, "lockstep", "threads", BoardMode::kLockstepEchoBlocking, sim_seconds, port, "", "", speed);

@@ -73,6 +73,11 @@ class AutopilotLink {
   virtual void open(io::Reactor& reactor, AutopilotLinkListener& listener) = 0;
   // send what one exchange produced; returns the number of messages the link refused
   virtual int send_sensors(const SensorExchange& exchange) = 0;
+  // between hold_sends() and release_sends() what is sent waits and then
+  // leaves together (a simulator-driven tick computes ahead of its deadline
+  // and sends on it); links without a queue ignore them
+  virtual void hold_sends() {}
+  virtual void release_sends() {}
   // whether the link carries MAVLink to the autopilot (router traffic, DISTANCE_SENSOR)
   virtual bool carries_mavlink() const = 0;
   // false when refused or when the link carries no MAVLink

@@ -183,6 +183,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         scenario_.executor == ExecutorKind::kThreads ? "sim-" + groups[i][0]->name() : "shard-" + std::to_string(i);
     o.realtime = realtime;
     o.busy_poll = options_.busy_poll;
+    o.spin_ns = static_cast<TimeNs>(scenario_.spin_us * 1e3);
     shards_.push_back(std::make_unique<Shard>(o, groups[i]));
   }
 

@@ -30,6 +30,12 @@ class Px4HilLink final : public AutopilotLink {
 
   void open(io::Reactor& reactor, AutopilotLinkListener& listener) override;
   int send_sensors(const SensorExchange& exchange) override;
+  void hold_sends() override {
+    if (link_) link_->endpoint().cork();
+  }
+  void release_sends() override {
+    if (link_) link_->endpoint().uncork();
+  }
   bool carries_mavlink() const override { return true; }
   bool send_mavlink(const mavlink::Frame& frame) override;
   std::size_t tx_queue_depth() const override { return link_ ? link_->endpoint().tx_queue_depth() : 0; }

@@ -86,6 +86,7 @@ struct Scenario {
   ExecutorKind executor = ExecutorKind::kThreads;
   int shards = 2;
   bool realtime = true;  // try SCHED_FIFO / affinity / mlockall
+  double spin_us = 100;  // simulator-driven: spin this long before each deadline (less jitter, more CPU)
   ConfigNode environment;  // gravity, magnetic field, wind (sim::read_environment_config)
   std::vector<VehicleConfig> vehicles;
   std::vector<std::string> ground_stations;  // endpoint specs, default udp:127.0.0.1:14550

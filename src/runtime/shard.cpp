@@ -106,19 +106,35 @@ TimeNs Shard::quiet_until_ns() const {
 void Shard::run_periodic() {
   const TimeNs start = io::monotonic_now_ns();
   std::vector<TimeNs> next(sessions_.size());
+  std::vector<std::size_t> due;
+  due.reserve(sessions_.size());
+  TimeNs prepare_estimate_ns = 0;
   for (std::size_t i = 0; i < sessions_.size(); ++i) next[i] = start + sessions_[i]->exchange_period_ns();
   while (!stop_.load(std::memory_order_acquire)) {
     const TimeNs deadline = *std::min_element(next.begin(), next.end());
-    // serve input that arrived, then sleep to just before the deadline and spin the rest
+    // serve input that arrived, then sleep to just before the deadline: the
+    // spin, plus what stepping the due vehicles took lately
     reactor_.run_once(0);
-    if (deadline - io::monotonic_now_ns() > options_.spin_ns) sleep_until_ns(deadline - options_.spin_ns);
+    const TimeNs lead = options_.spin_ns + prepare_estimate_ns;
+    if (deadline - io::monotonic_now_ns() > lead) sleep_until_ns(deadline - lead);
     reactor_.run_once(0);
+    // step the due vehicles and queue their messages ahead of the deadline,
+    // then spin to it and send them all on it: the step's own duration
+    // (tens of us, varying) does not move the send time
+    due.clear();
+    const TimeNs t_prepare = io::monotonic_now_ns();
+    for (std::size_t i = 0; i < sessions_.size(); ++i)
+      if (next[i] <= deadline) {
+        due.push_back(i);
+        sessions_[i]->prepare_tick();
+      }
     TimeNs now = io::monotonic_now_ns();
+    // a slow average (1/16) with headroom (x1.5): a shard of many vehicles wakes early enough
+    prepare_estimate_ns += ((now - t_prepare) * 3 / 2 - prepare_estimate_ns) / 16;
     while (now < deadline) now = io::monotonic_now_ns();
-    for (std::size_t i = 0; i < sessions_.size(); ++i) {
-      if (next[i] > now) continue;
+    for (std::size_t i : due) sessions_[i]->commit_tick();
+    for (std::size_t i : due) {
       const TimeNs late = now - next[i];
-      sessions_[i]->on_tick(now);
       ticks_.fetch_add(1, std::memory_order_relaxed);
       lateness_sum_ns_.fetch_add(late, std::memory_order_relaxed);
       if (late > lateness_max_ns_.load(std::memory_order_relaxed)) lateness_max_ns_.store(late);

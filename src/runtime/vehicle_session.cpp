@@ -345,8 +345,22 @@ void VehicleSession::publish_view(TimeNs sns_tx_ns) {
   view_.write(v);
 }
 
-void VehicleSession::on_tick(TimeNs /*now_ns*/) {
-  if (!finished()) exchange();
+void VehicleSession::prepare_tick() {
+  if (finished()) return;
+  if (link_) link_->hold_sends();
+  tick_held_ = true;
+  exchange();
+}
+
+void VehicleSession::commit_tick() {
+  if (!tick_held_) return;
+  tick_held_ = false;
+  if (link_) link_->release_sends();
+  // the messages left now, not when they were queued
+  const TimeNs sent = now_ns();
+  if (TimingRecord* r = timing_.last()) r->t_sns_tx_ns = sent;
+  publish_view(sent);
+  last_sns_tx_ns_ = sent;
 }
 
 void VehicleSession::exchange(double frame_dt_s) {
@@ -396,8 +410,10 @@ void VehicleSession::exchange(double frame_dt_s) {
   lockstep_.sensor_sent(x.time_usec);
   ++exchange_k_;
   ++stats_.exchanges;
-  publish_view(t2);
-  last_sns_tx_ns_ = t2;
+  if (!tick_held_) {
+    publish_view(t2);
+    last_sns_tx_ns_ = t2;
+  }
   if ((exchange_k_ & 255u) == 0) note_refused_clients();
   drain_from_router();
   if (options_.duration_s > 0 && ns_to_s(vehicle_->time_ns()) >= options_.duration_s - 1e-9) {

@@ -15,9 +15,12 @@
 //   board-driven      every actuator message triggers a step and the next
 //                     sensor message at once (a HITL board; ArduPilot's
 //                     frames, each 1/frame_rate of sim time).
-//   simulator-driven  on_tick() is called at the exchange period by the
-//                     owner's precise periodic loop; actuators are held
-//                     between updates (zero-order hold).
+//   simulator-driven  the owner's precise periodic loop ticks the session at
+//                     the exchange period; actuators are held between
+//                     updates (zero-order hold). A tick is split:
+//                     prepare_tick() steps and queues the messages ahead of
+//                     the deadline, commit_tick() sends them on it, so the
+//                     step's own duration does not move the send.
 // One exchange = the sim steps until the IMU produces a sample (sub-steps
 // = sim rate / IMU rate), or the time the autopilot asked for; then the
 // link sends the exchange in its protocol.
@@ -103,8 +106,9 @@ class VehicleSession final : private AutopilotLinkListener {
   // leave the reactor before it is destroyed: timers cancelled, the link
   // closed (link() is null after this); the counters and logs stay readable
   void unbind();
-  // simulator-driven: one exchange now (called at the exchange period)
-  void on_tick(TimeNs now_ns);
+  // simulator-driven: step and queue this tick's messages; then send them (on the deadline)
+  void prepare_tick();
+  void commit_tick();
   // write what the router queued for the autopilot
   void drain_from_router();
   void note_refused_clients();
@@ -221,6 +225,7 @@ class VehicleSession final : private AutopilotLinkListener {
   bool held_by_pause() const;
   void publish_view(TimeNs sns_tx_ns);
   bool holding_ = false;
+  bool tick_held_ = false;  // between prepare_tick() and commit_tick()
   double applied_speed_ = 0;
   std::uint32_t applied_motors_ = 0;
   float applied_noise_ = 1.0f;
