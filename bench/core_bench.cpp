@@ -10,7 +10,7 @@
 //                                  every HIL_SENSOR at once (as PX4 SITL does): the PX4-less twin of
 //                                  scripts/bench_px4_cpu.sh
 //
-//   hilsim-bench-core [--seconds S] [--out DIR] [--spin-us US] [--only lsim|tsns|lockstep|cpu]
+//   hilsim-bench-core [--seconds S] [--out DIR] [--spin-us US] [--spread] [--only lsim|tsns|lockstep|cpu]
 // With --out, writes board_<vehicle>.csv timing logs per case (for `hilsim report`).
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -187,11 +187,12 @@ class Boards {
 };
 
 double g_spin_us = 100;  // --spin-us: the simulator-driven loop's spin before each deadline
+bool g_spread = false;  // --spread: vehicle k of n ticks at k/n of the period
 
 std::string scenario_yaml(int n, const char* sync, const char* executor, int port, double duration, double speed = 0) {
-  return std::string("scenario:\n  name: bench\n  realtime: true\n  spin_us: ") + std::to_string(g_spin_us) +
-         "\n  speed: " + std::to_string(speed) + "\n  sync: " + sync + "\n  executor: " + executor +
-         "\n  shards: 2\n  duration_s: " + std::to_string(duration) +
+  return std::string("scenario:\n  name: bench\n  realtime: true\n  spread_ticks: ") + (g_spread ? "true" : "false") +
+         "\n  spin_us: " + std::to_string(g_spin_us) + "\n  speed: " + std::to_string(speed) + "\n  sync: " + sync +
+         "\n  executor: " + executor + "\n  shards: 2\n  duration_s: " + std::to_string(duration) +
          "\nground_stations: []\nvehicles:\n  - name: v\n    model: x500\n    count: " + std::to_string(n) +
          "\n    companion: none\n    sensors: {gps: {rate_hz: 10}}\n    link: {kind: px4-sitl, port: " +
          std::to_string(port) + ", timeout_s: 5, warmup_period_s: 0.004}\n";
@@ -245,15 +246,22 @@ CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mod
 int main(int argc, char** argv) {
   double seconds = 20;
   std::string out, only;  // --only lsim|tsns|lockstep|cpu
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (!std::strcmp(argv[i], "--seconds"))
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--spread")) {
+      g_spread = true;
+    } else if (has_value && !std::strcmp(argv[i], "--seconds")) {
       seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--out"))
+    } else if (has_value && !std::strcmp(argv[i], "--out")) {
       out = argv[++i];
-    else if (!std::strcmp(argv[i], "--spin-us"))
+    } else if (has_value && !std::strcmp(argv[i], "--spin-us")) {
       g_spin_us = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--only"))
+    } else if (has_value && !std::strcmp(argv[i], "--only")) {
       only = argv[++i];
+    } else {
+      std::fprintf(stderr, "hilsim-bench-core: unknown or incomplete option '%s'\n", argv[i]);
+      return 2;
+    }
   }
   const auto want = [&](const char* part) { return only.empty() || only == part; };
   const int port = 61000;  // above the ephemeral port range

@@ -157,6 +157,16 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
     for (std::size_t i = 0; i < sessions_.size(); ++i) sessions_[i]->attach_cameras(cameras_.get(), i);
   }
 
+  if (scenario_.spread_ticks) {
+    // vehicle k of n simulator-driven vehicles ticks at k/n of its period
+    std::vector<VehicleSession*> driven;
+    for (auto& s : sessions_)
+      if (s->sync() == SyncMode::kSimulatorDriven) driven.push_back(s.get());
+    for (std::size_t k = 0; k < driven.size(); ++k)
+      driven[k]->set_tick_phase_ns(driven[k]->exchange_period_ns() * static_cast<TimeNs>(k) /
+                                   static_cast<TimeNs>(driven.size()));
+  }
+
   // shards: one per vehicle (threads) or a few each owning many (sharded);
   // simulator-driven and event-driven vehicles never share a shard
   std::vector<std::vector<VehicleSession*>> groups;
@@ -275,6 +285,9 @@ void FrameworkCore::start() {
     });
   }
   gs_->start();
+  // periodic shards tick from one epoch, a little ahead so every thread is up by then
+  const TimeNs epoch = io::monotonic_now_ns() + 20 * kNsPerMs;
+  for (auto& s : shards_) s->set_epoch_ns(epoch);
   for (auto& s : shards_) s->start();
   started_ = true;
 }

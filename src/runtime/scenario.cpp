@@ -169,7 +169,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   const ConfigNode s = root["scenario"];
   if (s.defined()) {
     s.expect_keys({"name", "origin", "sim_rate_hz", "sync", "duration_s", "speed", "seed", "executor", "shards",
-                   "realtime", "spin_us"});
+                   "realtime", "spin_us", "spread_ticks"});
     sc.name = s.get_string("name", sc.name);
     if (s.has("origin")) {
       const ConfigNode o = s["origin"];
@@ -188,6 +188,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     sc.shards = static_cast<int>(s.get_int("shards", 2, 1, 64));
     sc.realtime = s.get_bool("realtime", true);
     sc.spin_us = s.get_double("spin_us", sc.spin_us, 0, 2000);
+    sc.spread_ticks = s.get_bool("spread_ticks", sc.spread_ticks);
   }
   sc.environment = root["environment"];
   if (sc.environment.has("origin")) sc.environment["origin"].fail("the origin belongs in scenario.origin");

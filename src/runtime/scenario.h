@@ -87,6 +87,9 @@ struct Scenario {
   int shards = 2;
   bool realtime = true;  // try SCHED_FIFO / affinity / mlockall
   double spin_us = 100;  // simulator-driven: spin this long before each deadline (less jitter, more CPU)
+  // simulator-driven: vehicle k of n sends at k/n of the period instead of all at once
+  // (each on its own wake-up: steadier periods, more CPU)
+  bool spread_ticks = false;
   ConfigNode environment;  // gravity, magnetic field, wind (sim::read_environment_config)
   std::vector<VehicleConfig> vehicles;
   std::vector<std::string> ground_stations;  // endpoint specs, default udp:127.0.0.1:14550

@@ -104,12 +104,14 @@ TimeNs Shard::quiet_until_ns() const {
 }
 
 void Shard::run_periodic() {
-  const TimeNs start = io::monotonic_now_ns();
+  // every shard counts from the same epoch, so the vehicles' phases hold across threads
+  const TimeNs start = epoch_ns_ > 0 ? epoch_ns_ : io::monotonic_now_ns();
   std::vector<TimeNs> next(sessions_.size());
   std::vector<std::size_t> due;
   due.reserve(sessions_.size());
   TimeNs prepare_estimate_ns = 0;
-  for (std::size_t i = 0; i < sessions_.size(); ++i) next[i] = start + sessions_[i]->exchange_period_ns();
+  for (std::size_t i = 0; i < sessions_.size(); ++i)
+    next[i] = start + sessions_[i]->exchange_period_ns() + sessions_[i]->tick_phase_ns();
   while (!stop_.load(std::memory_order_acquire)) {
     const TimeNs deadline = *std::min_element(next.begin(), next.end());
     // serve input that arrived, then sleep to just before the deadline: the

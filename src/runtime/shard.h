@@ -49,6 +49,8 @@ class Shard {
   Shard(const Shard&) = delete;
   Shard& operator=(const Shard&) = delete;
 
+  // periodic shards: the common time the ticks count from (before start(); 0: the thread's start)
+  void set_epoch_ns(TimeNs epoch) { epoch_ns_ = epoch; }
   void start();
   void request_stop();
   void join();
@@ -77,6 +79,7 @@ class Shard {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   bool periodic_ = false;
+  TimeNs epoch_ns_ = 0;
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::int64_t> lateness_sum_ns_{0}, lateness_max_ns_{0};
   std::atomic<std::uint64_t> ticks_{0};

@@ -126,6 +126,9 @@ class VehicleSession final : private AutopilotLinkListener {
   LinkState state() const { return state_.load(std::memory_order_relaxed); }
   bool finished() const { return finished_.load(std::memory_order_acquire); }
   TimeNs exchange_period_ns() const { return exchange_period_ns_; }
+  // simulator-driven: where in the period this vehicle's ticks fall (before start)
+  void set_tick_phase_ns(TimeNs phase) { tick_phase_ns_ = phase; }
+  TimeNs tick_phase_ns() const { return tick_phase_ns_; }
   const sim::Vehicle& vehicle() const { return *vehicle_; }
   const SessionStats& stats() const { return stats_; }
   const TimingLog& timing() const { return timing_; }
@@ -209,6 +212,7 @@ class VehicleSession final : private AutopilotLinkListener {
   bool paced_waiting_ = false;
 
   TimeNs exchange_period_ns_ = 0;
+  TimeNs tick_phase_ns_ = 0;
   LockstepClock lockstep_;
   std::atomic<LinkState> state_{LinkState::kWaiting};  // published; the lockstep clock's in lockstep
   sim::ActuatorInput held_;  // zero-order hold of the last command

@@ -107,6 +107,27 @@ TEST(FrameworkCore, SpeedCappedLockstepSleepsToEachMarkAndKeepsTheCap) {
   EXPECT_GT(r.core->shards()[0]->quiet_sleeps(), 250u);
 }
 
+// spread_ticks: simulator-driven vehicle k of n ticks at k/n of its period;
+// aligned (the default) they all tick together
+TEST(FrameworkCore, SpreadTicksPhaseTheSimulatorDrivenVehicles) {
+  for (bool spread : {false, true}) {
+    const std::string yaml =
+        std::string("scenario: {name: p, sync: simulator-driven, realtime: false, spread_ticks: ") +
+        (spread ? "true" : "false") +
+        "}\nground_stations: []\nvehicles:\n  - {name: e, model: x500, count: 4, companion: "
+        "none, link: {kind: none}}\n";
+    RunOptions opts;
+    opts.quiet = true;
+    FrameworkCore core(parse_scenario(yaml, "p.yaml"), opts);
+    ASSERT_EQ(core.sessions().size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) {
+      const VehicleSession& s = *core.sessions()[k];
+      EXPECT_EQ(s.tick_phase_ns(), spread ? s.exchange_period_ns() * static_cast<TimeNs>(k) / 4 : 0)
+          << "vehicle " << k << (spread ? " spread" : " aligned");
+    }
+  }
+}
+
 // A second client on a vehicle's port (a stray PX4, a test program) is
 // refused: the autopilot that flies the vehicle keeps it, undisturbed.
 TEST(FrameworkCore, SecondAutopilotOnTheSamePortIsRefused) {
