@@ -46,7 +46,7 @@ pids+=("$core")
 for ((i = 0; i < n; i++)); do
   "$bin/hilsim-autopilot" -i "$i" --gcs none --params none 2> "$out/autopilot$i.log" &
   pids+=("$!")
-  "$bin/hilsim-companion" -i "$i" --guidance "$guidance" --log "$out/companion$i.csv" --exit-when-landed \
+  "$bin/hilsim-companion" -i "$i" --guidance "$guidance" --intrinsics mavlink --log "$out/companion$i.csv" --exit-when-landed \
     > "$out/companion$i.txt" 2> "$out/companion$i.log" &
   pids+=("$!")
 done

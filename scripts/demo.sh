@@ -143,6 +143,10 @@ else
   pids+=("$core")
   "$bin/hilsim-autopilot" -i 0 --gcs none --params none --timing-log "$out/timing" 2> "$out/autopilot.log" &
   pids+=("$!")
+  # the camera's calibration as a camera component gives it (CAMERA_INFORMATION,
+  # through the autopilot's forwarding and hilsim's router); PX4 serves its own
+  # MAVLink, so with PX4 the companion takes the frames' calibration
+  companion_extra+=(--intrinsics mavlink)
 fi
 "$bin/hilsim-companion" -i 0 --guidance "$guidance" --log "$out/companion.csv" --snapshots "$out/frames" \
   --exit-when-landed "${companion_extra[@]}" > "$out/companion.txt" 2> "$out/companion.log" &

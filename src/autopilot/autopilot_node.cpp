@@ -157,6 +157,9 @@ std::string node_usage() {
          "  --gcs-local-port P    local UDP port of the GCS link (default 18570+N; 0: any)\n"
          "  --offboard SPEC       offboard/companion link (default udp:127.0.0.1:14540+N from local 14580+N)\n"
          "  --offboard-local-port P\n"
+         "  --forward on|off      pass what one link brings and is not for the autopilot alone to\n"
+         "                        the other links, as PX4's mavlink -f (default on): a companion\n"
+         "                        reaches the ground station and the vehicle's cameras\n"
          "  --params FILE         parameter file, loaded at start and saved on change\n"
          "                        (default hilsim-autopilot-N.params; none: not kept)\n"
          "  --timing-log DIR      write DIR/board_<name>.csv (k,t_sns_ns,t_c_ns,t_cs_ns)\n"
@@ -217,6 +220,10 @@ NodeOptions parse_node_options(int argc, const char* const* argv, bool* help) {
       o.name = value();
     } else if (arg == "--cpu-cap") {
       o.cpu_cap_pct = parse_double(arg, value(), 0.01, 100.0);
+    } else if (arg == "--forward") {
+      const std::string v = value();
+      if (v != "on" && v != "off") throw std::invalid_argument("--forward: expected on or off, got '" + v + "'");
+      o.forward = v == "on";
     } else if (arg == "--quiet" || arg == "-q") {
       o.quiet = true;
     } else {
@@ -330,6 +337,16 @@ void AutopilotNode::on_frame(LinkIo& link, const mavlink::Frame& frame, TimeNs t
     on_hil_frame(frame, t_rx_ns);
   } else {
     services_.handle(link.service_link, frame, now_us());
+    forward(link, frame);
+  }
+}
+
+void AutopilotNode::forward(const LinkIo& from, const mavlink::Frame& frame) {
+  if (!options_.forward || !should_forward(frame, services_.identity())) return;
+  for (LinkIo* to : {&hil_io_, &gcs_io_, &offboard_io_}) {
+    if (to == &from || !to->link) continue;
+    to->link->send(frame);
+    ++forwarded_;
   }
 }
 
@@ -338,6 +355,7 @@ void AutopilotNode::on_hil_frame(const mavlink::Frame& frame, TimeNs t_rx_ns) {
   const HilLink::Consumed c = hil_.consume(frame, now_us());
   if (!c.hil) {
     services_.handle(hil_io_.service_link, frame, now_us());
+    forward(hil_io_, frame);
     return;
   }
   if (frame.msgid == mavlink::HilGps::kId && hil_.last_gps()) services_.on_gps_sample(*hil_.last_gps());
@@ -417,8 +435,9 @@ int AutopilotNode::run() {
   if (probe_) probe_->flush();
   const HilLink::Counters& h = hil_.counters();
   log("stopped: " + std::to_string(h.hil_sensor) + " HIL_SENSOR, " + std::to_string(h.actuators_sent) +
-      " HIL_ACTUATOR_CONTROLS" + (overruns_ > 0 ? ", " + std::to_string(overruns_) + " capped cycles overran" : "") +
-      ", " + std::to_string(reactor_.timer_overruns()) + " timer overruns");
+      " HIL_ACTUATOR_CONTROLS, " + std::to_string(forwarded_) + " frames forwarded" +
+      (overruns_ > 0 ? ", " + std::to_string(overruns_) + " capped cycles overran" : "") + ", " +
+      std::to_string(reactor_.timer_overruns()) + " timer overruns");
   return 0;
 }
 

@@ -66,6 +66,7 @@ struct NodeOptions {
   double cpu_cap_pct = 100.0;
   double rate_hz = 250.0;  // control loop rate outside lockstep
   bool quiet = false;  // no state-change log lines
+  bool forward = true;  // --forward on|off: forward between the links (PX4's mavlink -f)
   bool list_airframes = false;  // --list-airframes: print them and exit
   bool parameters_md = false;  // --parameters-md: print the parameter table as Markdown and exit
 };
@@ -112,6 +113,7 @@ class AutopilotNode {
   void open_links();
   void on_frame(LinkIo& link, const mavlink::Frame& frame, TimeNs t_rx_ns);
   void on_hil_frame(const mavlink::Frame& frame, TimeNs t_rx_ns);
+  void forward(const LinkIo& from, const mavlink::Frame& frame);
   void control_cycle(std::uint64_t t_us, TimeNs t_sns_ns, TimeNs t_start_ns);
   void timer_tick();
   void flush(LinkIo& link);
@@ -130,6 +132,7 @@ class AutopilotNode {
   std::string params_path_;
   TimeNs start_ns_ = 0;
   TimeNs period_ns_ = 0;
+  std::uint64_t forwarded_ = 0;
 
   LinkIo hil_io_;
   LinkIo gcs_io_;

@@ -42,6 +42,13 @@ const char* result_name(CommandResult r) {
 
 }  // namespace
 
+bool should_forward(const mavlink::Frame& frame, const VehicleIdentity& self) {
+  if (frame.sysid == self.sysid && frame.compid == self.compid) return false;
+  const std::uint8_t sys = mavlink::target_system(frame);
+  const std::uint8_t comp = mavlink::target_component(frame);
+  return !(sys == self.sysid && comp == self.compid);
+}
+
 MavlinkServices::MavlinkServices(FlightController& controller, const MavlinkServicesConfig& config)
     : fc_(controller),
       config_(config),

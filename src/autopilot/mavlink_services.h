@@ -56,6 +56,12 @@ struct MavlinkServicesConfig {
   std::size_t outbox_reserve_frames = 256;
 };
 
+// MAVLink forwarding as PX4's `mavlink start -f`: a frame that one link
+// brought and that is not for the autopilot alone (broadcast, for another
+// system, or for another component of ours: a camera, a companion) goes out
+// on the others too. Our own frames echoed back are never forwarded.
+bool should_forward(const mavlink::Frame& frame, const VehicleIdentity& self);
+
 class MavlinkServices {
  public:
   using ParameterChanged = std::function<void(const Parameter&)>;

@@ -18,11 +18,12 @@ hilsim_library(companion_node
   SOURCES companion_node.cpp
   DEPS hilsim::companion hilsim::camera_client hilsim::io hilsim::mavlink hilsim::router
   PRIVATE_DEPS hilsim_opencv ${HILSIM_OPENCV_IMGCODECS})
-set(COMPANION_TESTS test/target_geometry_test.cpp test/landing_guidance_test.cpp test/vehicle_link_test.cpp)
+set(COMPANION_TESTS test/target_geometry_test.cpp test/landing_guidance_test.cpp test/vehicle_link_test.cpp
+  test/companion_node_test.cpp)
 if(TARGET hilsim_render)
   # the detector and the geometry on frames the simulator renders
   list(APPEND COMPANION_TESTS test/pad_detector_test.cpp)
 endif()
 hilsim_tests(companion
   SOURCES ${COMPANION_TESTS}
-  DEPS hilsim::companion $<$<TARGET_EXISTS:hilsim_render>:hilsim::render>)
+  DEPS hilsim::companion hilsim::companion_node $<$<TARGET_EXISTS:hilsim_render>:hilsim::render>)

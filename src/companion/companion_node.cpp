@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -147,7 +149,7 @@ class Companion {
 
  private:
   template <class... A>
-  void say(const char* fmt, A... a) {
+  void say(const char* fmt, A... a) const {
     if (o_.quiet) return;
     std::fprintf(stderr, "hilsim-companion[%d] ", o_.instance);
     std::fprintf(stderr, fmt, a...);
@@ -186,6 +188,10 @@ class Companion {
     }
     if (!source_.next(header_, pixels_)) return;
     if (header_.format != camera::PixelFormat::kRgb8) return;
+    if (!intrinsics_for(header_)) {
+      ++uncalibrated_;
+      return;
+    }
     const double l_image_ms = static_cast<double>(camera::wall_clock_ns() - header_.wall_time_ns) / 1e6;
     const double sim_s = static_cast<double>(header_.sim_time_ns) * 1e-9;
     ++frames_;
@@ -217,8 +223,8 @@ class Companion {
     if (!est) return 0;
     const double depth_m = last_fix_ned_m_.z() - (est->p_ned_m + est->q_ned_body * o_.mount.position_frd_m).z();
     if (!(depth_m > 0.05) || depth_m > kTrackingDepthM) return 0;
-    const double f = o_.intrinsics_given ? o_.intrinsics.fx : header_.intrinsics[0];
-    return f * o_.pad_radius_m / depth_m;
+    const std::optional<CameraIntrinsics> k = intrinsics_for(header_);
+    return k ? k->fx * o_.pad_radius_m / depth_m : 0.0;
   }
 
   void release(TimeNs now) {
@@ -226,9 +232,7 @@ class Companion {
     const std::uint64_t t_us = static_cast<std::uint64_t>(header_.sim_time_ns / 1000);
     const double t_s = static_cast<double>(t_us) * 1e-6;
     const double released_ms = static_cast<double>(now - t0_ns_) / 1e6;
-    CameraIntrinsics k = o_.intrinsics;
-    if (!o_.intrinsics_given)
-      k = {header_.intrinsics[0], header_.intrinsics[1], header_.intrinsics[2], header_.intrinsics[3]};
+    const CameraIntrinsics k = intrinsics_for(header_).value_or(CameraIntrinsics{});
     const bool found = detection_.found && detection_.confidence >= o_.min_confidence;
     std::optional<Vec3> pad;
     const std::optional<VehicleEstimate> est = o_.pair_at_capture ? link_.estimate_at(t_us) : link_.latest();
@@ -298,8 +302,46 @@ class Companion {
     if (out.request_hold) send(link_.set_mode_px4(kPx4ModeLoiter));
   }
 
+  // the calibration for a frame; nullopt while CAMERA_INFORMATION has not
+  // come, or when the frame is not the size the calibration is for
+  std::optional<CameraIntrinsics> intrinsics_for(const camera::FrameHeader& h) const {
+    using From = CompanionOptions::IntrinsicsFrom;
+    std::optional<CameraIntrinsics> k;
+    int w = 0, ht = 0;
+    if (o_.intrinsics_from == From::kFrames) {
+      return CameraIntrinsics{h.intrinsics[0], h.intrinsics[1], h.intrinsics[2], h.intrinsics[3]};
+    } else if (o_.intrinsics_from == From::kGiven) {
+      k = o_.intrinsics;
+      w = o_.intrinsics_width;
+      ht = o_.intrinsics_height;
+    } else {
+      k = link_.camera_intrinsics();
+      w = link_.camera_width();
+      ht = link_.camera_height();
+    }
+    if (k && w > 0 && (static_cast<int>(h.width) != w || static_cast<int>(h.height) != ht)) {
+      if (!size_mismatch_said_)
+        say("the frames are %ux%u but the calibration is for %dx%d: frames not used", h.width, h.height, w, ht);
+      size_mismatch_said_ = true;
+      return std::nullopt;
+    }
+    return k;
+  }
+
   void second() {
     if (link_.telemetry().heard) send(link_.heartbeat());
+    if (o_.intrinsics_from == CompanionOptions::IntrinsicsFrom::kMavlink && link_.telemetry().heard) {
+      if (!link_.camera_intrinsics()) {
+        send(link_.request_camera_information(o_.camera_component));
+        if (++calibration_requests_ % 5 == 0)
+          say("no CAMERA_INFORMATION from component %u yet (%d requests)", o_.camera_component, calibration_requests_);
+      } else if (!calibration_said_) {
+        const CameraIntrinsics& k = *link_.camera_intrinsics();
+        say("calibration from CAMERA_INFORMATION of component %u: fx %.2f fy %.2f cx %.1f cy %.1f px (%ux%u)",
+            o_.camera_component, k.fx, k.fy, k.cx, k.cy, link_.camera_width(), link_.camera_height());
+        calibration_said_ = true;
+      }
+    }
     const double wall_s = static_cast<double>(io::monotonic_now_ns() - t0_ns_) * 1e-9;
     if (o_.duration_s > 0 && wall_s >= o_.duration_s) done_ = true;
     if (!source_.open() && static_cast<long>(wall_s) % 5 == 0) say("waiting for camera %s", source_.spec().c_str());
@@ -308,13 +350,14 @@ class Companion {
   void summary() {
     const double rate = processed_ > 0 ? 100.0 * static_cast<double>(detected_) / static_cast<double>(processed_) : 0;
     std::printf(
-        "companion: %llu frames, %llu processed (%llu skipped busy, %llu by the rate cap), pad seen in %.1f %%, "
+        "companion: %llu frames, %llu processed (%llu skipped busy, %llu by the rate cap, %llu without calibration), "
+        "pad seen in %.1f %%, "
         "%llu LANDING_TARGET sent; detection %.2f ms mean / %.2f ms max; L_image %.2f ms mean / %.2f ms max; "
         "guidance phase %s\n",
         static_cast<unsigned long long>(frames_), static_cast<unsigned long long>(processed_),
-        static_cast<unsigned long long>(busy_skipped_), static_cast<unsigned long long>(rate_skipped_), rate,
-        static_cast<unsigned long long>(targets_sent_), detect_stats_.mean(), detect_stats_.max(), l_image_ms_.mean(),
-        l_image_ms_.max(), to_string(guidance_.phase()));
+        static_cast<unsigned long long>(busy_skipped_), static_cast<unsigned long long>(rate_skipped_),
+        static_cast<unsigned long long>(uncalibrated_), rate, static_cast<unsigned long long>(targets_sent_),
+        detect_stats_.mean(), detect_stats_.max(), l_image_ms_.mean(), l_image_ms_.max(), to_string(guidance_.phase()));
     std::fflush(stdout);
   }
 
@@ -334,7 +377,11 @@ class Companion {
   TimeNs release_ns_ = 0;
   double detect_ms_ = 0, last_l_image_ms_ = 0, next_process_s_ = 0;
   RunningStats detect_stats_, l_image_ms_;
-  std::uint64_t frames_ = 0, processed_ = 0, detected_ = 0, busy_skipped_ = 0, rate_skipped_ = 0, targets_sent_ = 0;
+  std::uint64_t frames_ = 0, processed_ = 0, detected_ = 0, busy_skipped_ = 0, rate_skipped_ = 0, targets_sent_ = 0,
+                uncalibrated_ = 0;
+  int calibration_requests_ = 0;
+  bool calibration_said_ = false;
+  mutable bool size_mismatch_said_ = false;  // said once, from wherever it was found
   bool first_seen_ = false, was_armed_ = false, landed_reported_ = false, done_ = false, offboard_engaged_ = false;
   int snapshot_k_ = 0;
   double next_snapshot_height_ = 1e9;
@@ -351,7 +398,7 @@ const char* companion_usage() {
   return "usage: hilsim-companion [-i N] [--camera shm:/NAME|udp:HOST:PORT] [--mavlink SPEC]\n"
          "                        [--guidance landing-target|offboard] [--pad-radius M] [--gimbal R,P,Y | --mount "
          "R,P,Y]\n"
-         "                        [--camera-frd X,Y,Z] [--intrinsics FX,FY,CX,CY] [--rate-hz R] [--cpu-cap F]\n"
+         "                        [--camera-frd X,Y,Z] [--intrinsics K] [--rate-hz R] [--cpu-cap F]\n"
          "                        [--pair capture|latest] [--log FILE.csv] [--snapshots DIR] [--duration S]\n"
          "                        [--exit-when-landed] [--quiet]\n"
          "  -i N                 vehicle instance (default 0)\n"
@@ -363,13 +410,62 @@ const char* companion_usage() {
          "  --gimbal R,P,Y       a stabilized gimbal's angles, deg, yaw relative to the heading (default 0,-90,0)\n"
          "  --mount R,P,Y        a fixed mount instead, deg in the body frame\n"
          "  --camera-frd X,Y,Z   camera position in the body frame (default 0,0,0.1)\n"
-         "  --intrinsics ...     calibration in pixels (default: what the frames carry)\n"
+         "  --intrinsics K       the camera's calibration: frames (what the frames carry, default),\n"
+         "                       FX,FY,CX,CY in pixels, a ROS camera_info YAML file, or mavlink[:COMPID]:\n"
+         "                       the CAMERA_INFORMATION of camera component COMPID (default 100)\n"
          "  --rate-hz R          process at most R frames per second of frame time\n"
          "  --cpu-cap F          behave as a computer F times as fast as this one (0 < F <= 1)\n"
          "  --pair P             capture: a frame meets the estimate of its capture time (default);\n"
          "                       latest: the newest estimate when the result is ready (naive)\n"
          "  --log FILE.csv       a row per processed frame; --snapshots DIR: annotated frames as PNG\n"
          "  --exit-when-landed   stop once the vehicle has landed and disarmed\n";
+}
+
+CameraIntrinsics read_camera_info(const std::string& path, int* width, int* height) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::invalid_argument("--intrinsics: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("--intrinsics: " + path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  auto where = [&](const char* key) { return "--intrinsics: " + path + ": " + key; };
+  auto number_list = [&](const char* key, std::size_t n) {
+    const YAML::Node data = root[key] ? root[key]["data"] : YAML::Node();
+    if (!data || !data.IsSequence() || data.size() != n)
+      throw std::invalid_argument(where(key) + ".data: expected " + std::to_string(n) + " numbers");
+    std::vector<double> v;
+    for (const YAML::Node& x : data) {
+      try {
+        v.push_back(x.as<double>());
+      } catch (const YAML::Exception&) {
+        throw std::invalid_argument(where(key) + ".data: '" + x.Scalar() + "' is not a number");
+      }
+    }
+    return v;
+  };
+  auto size = [&](const char* key) {
+    try {
+      const int v = root[key].as<int>();
+      if (v > 0) return v;
+    } catch (const YAML::Exception&) {}
+    throw std::invalid_argument(where(key) + ": expected a positive image size");
+  };
+  *width = size("image_width");
+  *height = size("image_height");
+  const std::vector<double> m = number_list("camera_matrix", 9);
+  if (!(m[0] > 0 && m[4] > 0) || m[1] != 0 || m[3] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
+    throw std::invalid_argument(where("camera_matrix") + ": expected [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
+  if (root["distortion_coefficients"]) {
+    const YAML::Node d = root["distortion_coefficients"]["data"];
+    for (const YAML::Node& x : d) {
+      if (x.as<double>() != 0.0)
+        throw std::invalid_argument(where("distortion_coefficients") +
+                                    ": not zero; the pad detector expects a pinhole image");
+    }
+  }
+  return CameraIntrinsics{m[0], m[4], m[2], m[5]};
 }
 
 CompanionOptions parse_companion_options(int argc, char** argv) {
@@ -407,10 +503,22 @@ CompanionOptions parse_companion_options(int argc, char** argv) {
       const std::vector<double> v = parse_list(a, value(), 3);
       o.mount.position_frd_m = Vec3(v[0], v[1], v[2]);
     } else if (a == "--intrinsics") {
-      const std::vector<double> v = parse_list(a, value(), 4);
-      if (!(v[0] > 0 && v[1] > 0)) throw std::invalid_argument("--intrinsics: focal lengths must be positive");
-      o.intrinsics = {v[0], v[1], v[2], v[3]};
-      o.intrinsics_given = true;
+      const std::string v = value();
+      if (v == "frames") {
+        o.intrinsics_from = CompanionOptions::IntrinsicsFrom::kFrames;
+      } else if (v == "mavlink" || v.rfind("mavlink:", 0) == 0) {
+        o.intrinsics_from = CompanionOptions::IntrinsicsFrom::kMavlink;
+        if (v.size() > 8) o.camera_component = static_cast<std::uint8_t>(parse_number(a, v.substr(8), 1, 255));
+      } else if (v.find(',') != std::string::npos) {
+        const std::vector<double> k = parse_list(a, v, 4);
+        if (!(k[0] > 0 && k[1] > 0)) throw std::invalid_argument("--intrinsics: focal lengths must be positive");
+        o.intrinsics = {k[0], k[1], k[2], k[3]};
+        o.intrinsics_width = o.intrinsics_height = 0;
+        o.intrinsics_from = CompanionOptions::IntrinsicsFrom::kGiven;
+      } else {
+        o.intrinsics = read_camera_info(v, &o.intrinsics_width, &o.intrinsics_height);
+        o.intrinsics_from = CompanionOptions::IntrinsicsFrom::kGiven;
+      }
     } else if (a == "--rate-hz") {
       o.max_rate_hz = parse_number(a, value(), 0.1, 1000);
     } else if (a == "--cpu-cap") {

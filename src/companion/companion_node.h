@@ -32,8 +32,15 @@ struct CompanionOptions {
   GuidanceConfig guidance;
   double pad_radius_m = 1.0;
   CameraMount mount;
-  bool intrinsics_given = false;
-  CameraIntrinsics intrinsics;  // default: the calibration the frames carry
+  // where the camera's calibration comes from: the frames' header (as a
+  // camera driver gives it, default), --intrinsics FX,FY,CX,CY or a ROS
+  // camera_info YAML file (kGiven), or the camera's CAMERA_INFORMATION over
+  // MAVLink (kMavlink, component `camera_component` of the vehicle)
+  enum class IntrinsicsFrom { kFrames, kGiven, kMavlink };
+  IntrinsicsFrom intrinsics_from = IntrinsicsFrom::kFrames;
+  CameraIntrinsics intrinsics;  // kGiven
+  int intrinsics_width = 0, intrinsics_height = 0;  // kGiven from a file: the image size it is for
+  std::uint8_t camera_component = 100;  // kMavlink
   double max_rate_hz = 0;  // process at most this many frames per second (0: every frame)
   double cpu_cap = 1.0;
   double min_confidence = 0.5;
@@ -48,6 +55,12 @@ struct CompanionOptions {
   bool exit_when_landed = false;
   bool quiet = false;
 };
+
+// a ROS camera_info YAML file (camera_calibration's output: image_width,
+// image_height, camera_matrix.data, distortion_coefficients.data): the
+// pinhole it gives and its image size; throws std::invalid_argument naming
+// the file and key. Distortion must be zero: the detector expects a pinhole image.
+CameraIntrinsics read_camera_info(const std::string& path, int* width, int* height);
 
 // parses argv (after the program name); throws std::invalid_argument naming the bad option
 CompanionOptions parse_companion_options(int argc, char** argv);

@@ -22,6 +22,19 @@ VehicleLink::VehicleLink(std::uint8_t compid) : compid_(compid) {}
 void VehicleLink::handle(const mavlink::Frame& f) {
   ++telemetry_.frames;
   if (telemetry_.heard && f.sysid != telemetry_.sysid) return;  // another vehicle's
+  if (f.msgid == mavlink::CameraInformation::kId) {
+    mavlink::CameraInformation m;
+    if (camera_compid_ == 0 || f.compid != camera_compid_ || !mavlink::unpack(f, m)) return;
+    const double fx = m.focal_length / m.sensor_size_h * m.resolution_h;
+    const double fy = m.focal_length / m.sensor_size_v * m.resolution_v;
+    if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0)) return;
+    camera_intrinsics_ = CameraIntrinsics{fx, fy, 0.5 * m.resolution_h, 0.5 * m.resolution_v};
+    camera_width_ = m.resolution_h;
+    camera_height_ = m.resolution_v;
+    return;
+  }
+  // the rest is the autopilot's own (its forwarding also brings cameras' and ground stations')
+  if (telemetry_.heard && f.compid != telemetry_.compid) return;
   switch (f.msgid) {
     case mavlink::Heartbeat::kId: {
       mavlink::Heartbeat m;
@@ -29,6 +42,7 @@ void VehicleLink::handle(const mavlink::Frame& f) {
       if (m.autopilot == mavlink::MAV_AUTOPILOT_INVALID || m.type == mavlink::MAV_TYPE_GCS) return;
       telemetry_.heard = true;
       telemetry_.sysid = f.sysid;
+      telemetry_.compid = f.compid;
       telemetry_.autopilot = m.autopilot;
       telemetry_.armed = (m.base_mode & mavlink::MAV_MODE_FLAG_SAFETY_ARMED) != 0;
       telemetry_.custom_mode = m.custom_mode;
@@ -174,9 +188,13 @@ mavlink::Frame VehicleLink::position_target(std::uint64_t t_us, const Vec3& p_ne
 }
 
 mavlink::Frame VehicleLink::command(std::uint16_t cmd, const std::array<float, 7>& p) {
+  return command_to(telemetry_.compid == 0 ? 1 : telemetry_.compid, cmd, p);
+}
+
+mavlink::Frame VehicleLink::command_to(std::uint8_t compid, std::uint16_t cmd, const std::array<float, 7>& p) {
   mavlink::CommandLong m;
   m.target_system = telemetry_.sysid;
-  m.target_component = 1;
+  m.target_component = compid;
   m.command = cmd;
   m.param1 = p[0];
   m.param2 = p[1];
@@ -192,6 +210,12 @@ mavlink::Frame VehicleLink::set_mode_px4(std::uint32_t custom_mode) {
   const float main = static_cast<float>((custom_mode >> 16) & 0xFF);
   const float sub = static_cast<float>((custom_mode >> 24) & 0xFF);
   return command(mavlink::MAV_CMD_DO_SET_MODE, {1.0f /* custom mode enabled */, main, sub, 0, 0, 0, 0});
+}
+
+mavlink::Frame VehicleLink::request_camera_information(std::uint8_t compid) {
+  camera_compid_ = compid;
+  return command_to(compid, mavlink::MAV_CMD_REQUEST_MESSAGE,
+                    {static_cast<float>(mavlink::CameraInformation::kId), 0, 0, 0, 0, 0, 0});
 }
 
 mavlink::Frame VehicleLink::message_interval(std::uint32_t msgid, double hz) {

@@ -6,7 +6,9 @@
 // frame can be paired with the estimate at the time it was taken; and the
 // messages a companion sends: HEARTBEAT (MAV_TYPE_ONBOARD_CONTROLLER),
 // LANDING_TARGET, SET_POSITION_TARGET_LOCAL_NED, COMMAND_LONG and
-// SET_MESSAGE_INTERVAL requests.
+// SET_MESSAGE_INTERVAL requests; and a camera's calibration from its
+// CAMERA_INFORMATION (MAVLink camera protocol, a component of the vehicle's
+// system reached through the autopilot's forwarding).
 //
 // Time: the autopilot's boot time (time_boot_ms of its messages). In a
 // lockstep simulation that is the simulation clock, which also stamps the
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "mavlink/frame.h"
+#include "companion/target_geometry.h"
 #include "math/types.h"
 
 namespace hilsim::companion {
@@ -35,6 +38,7 @@ struct VehicleEstimate {
 struct VehicleTelemetry {
   bool heard = false;  // a HEARTBEAT from an autopilot
   std::uint8_t sysid = 0;
+  std::uint8_t compid = 0;  // the autopilot's component (its heartbeat's)
   std::uint8_t autopilot = 0;  // MAV_AUTOPILOT
   bool armed = false;
   std::uint32_t custom_mode = 0;  // PX4: main mode << 16 | sub mode << 24
@@ -68,6 +72,14 @@ class VehicleLink {
   std::optional<VehicleEstimate> latest() const;
   // STATUSTEXTs since the last call
   std::vector<std::string> take_status_texts();
+  // the calibration from the CAMERA_INFORMATION of camera component
+  // `compid` (asked with request_camera_information): fx, fy from the focal
+  // length over the sensor size times the resolution; the message has no
+  // principal point, so cx, cy are the image centre. nullopt until heard or
+  // when its fields make no pinhole (zero or non-finite).
+  const std::optional<CameraIntrinsics>& camera_intrinsics() const { return camera_intrinsics_; }
+  std::uint16_t camera_width() const { return camera_width_; }
+  std::uint16_t camera_height() const { return camera_height_; }
 
   mavlink::Frame heartbeat();
   mavlink::Frame landing_target(std::uint64_t t_us, const Vec3& target_ned_m, double distance_m, double size_rad);
@@ -75,10 +87,13 @@ class VehicleLink {
   mavlink::Frame command(std::uint16_t command, const std::array<float, 7>& params);
   mavlink::Frame set_mode_px4(std::uint32_t custom_mode);
   mavlink::Frame message_interval(std::uint32_t msgid, double hz);
+  // MAV_CMD_REQUEST_MESSAGE(CAMERA_INFORMATION) to component `compid` of the vehicle
+  mavlink::Frame request_camera_information(std::uint8_t compid);
 
  private:
   // we speak as part of the vehicle's system (1 until it is heard)
   std::uint8_t own_sysid() const { return telemetry_.sysid == 0 ? 1 : telemetry_.sysid; }
+  mavlink::Frame command_to(std::uint8_t compid, std::uint16_t command, const std::array<float, 7>& params);
   static constexpr std::size_t kHistory = 128;
   struct Attitude {
     std::uint64_t t_us = 0;
@@ -95,6 +110,9 @@ class VehicleLink {
   std::array<Position, kHistory> positions_{};
   std::size_t n_att_ = 0, n_pos_ = 0;  // samples written (ring index = n % kHistory)
   std::vector<std::string> texts_;
+  std::uint8_t camera_compid_ = 0;
+  std::optional<CameraIntrinsics> camera_intrinsics_;
+  std::uint16_t camera_width_ = 0, camera_height_ = 0;
 };
 
 }  // namespace hilsim::companion

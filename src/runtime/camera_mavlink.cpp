@@ -101,10 +101,13 @@ int CameraMavlink::answer(const mavlink::Frame& f, TimeNs t_ns, int* camera, mav
     copy_text(m.vendor_name, "hilsim");
     copy_text(m.model_name, cam.name);
     m.firmware_version = 1;
-    // a 1/2.3" sensor (6.17 mm wide) with the camera's focal length in pixels
+    // a 1/2.3" sensor (6.17 mm wide) with the camera's focal lengths in pixels:
+    // fx = focal_length / sensor_size_h * resolution_h, fy likewise (the
+    // principal point has no field: a receiver takes the image centre)
+    const double focal_mm = cam.fx * 6.17 / cam.width;
     m.sensor_size_h = 6.17f;
-    m.sensor_size_v = static_cast<float>(6.17 * cam.height / cam.width);
-    m.focal_length = static_cast<float>(cam.fx * 6.17 / cam.width);
+    m.sensor_size_v = static_cast<float>(focal_mm * cam.height / cam.fy);
+    m.focal_length = static_cast<float>(focal_mm);
     m.resolution_h = static_cast<std::uint16_t>(cam.width);
     m.resolution_v = static_cast<std::uint16_t>(cam.height);
     m.flags = cam.video.empty() ? 0u : 256u;  // CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM

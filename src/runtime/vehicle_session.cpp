@@ -209,6 +209,10 @@ void VehicleSession::on_autopilot_mavlink(const mavlink::Frame& f, TimeNs rx_ns)
     ++stats_.not_routed;
     return;
   }
+  // a companion behind the autopilot (forwarded to us) asking the vehicle's cameras
+  if (camera_mavlink_ &&
+      camera_mavlink_->handle(f, vehicle_->time_ns(), [&](const mavlink::Frame& r) { send_to_autopilot(r); }))
+    return;
   if (router_link_.post(f, rx_ns)) ++stats_.to_router;
 }
 

@@ -183,5 +183,83 @@ TEST(AutopilotNode, ParametersSurviveARestart) {
   std::remove(path.c_str());
 }
 
+// PX4's mavlink -f: a companion's request to the vehicle's camera goes down
+// the simulator link, the camera's answer comes back up to the companion;
+// what is for the autopilot alone stays with it; --forward off keeps the
+// links apart.
+void forwarding_run(bool forward, int* at_sim_for_camera, int* at_sim_for_autopilot, int* at_companion_info) {
+  io::Reactor r;
+  io::TcpServerEndpoint sim(r, "sim", "127.0.0.1", 0);
+  io::UdpServerEndpoint companion(r, "companion", "127.0.0.1", 0);
+  mavlink::Parser sim_parser, companion_parser;
+  sim.set_receiver([&](io::Endpoint&, const std::uint8_t* data, std::size_t len) {
+    sim_parser.feed(data, len, [&](const mavlink::Frame& f) {
+      mavlink::CommandLong c;
+      if (!mavlink::unpack(f, c) || f.compid != 191) return;
+      if (c.target_component == 100) ++*at_sim_for_camera;
+      if (c.target_component == 1) ++*at_sim_for_autopilot;
+    });
+  });
+  companion.set_receiver([&](io::Endpoint&, const std::uint8_t* data, std::size_t len) {
+    companion_parser.feed(data, len, [&](const mavlink::Frame& f) {
+      if (f.msgid == mavlink::CameraInformation::kId && f.compid == 100) ++*at_companion_info;
+    });
+  });
+  const std::string hil = "tcp:127.0.0.1:" + std::to_string(sim.local_port());
+  const std::string offboard = "udp:127.0.0.1:" + std::to_string(companion.local_port());
+  const NodeOptions o =
+      parse({"--hil", hil.c_str(), "--gcs", "none", "--offboard", offboard.c_str(), "--offboard-local-port", "0",
+             "--params", "none", "--quiet", "--forward", forward ? "on" : "off"});
+  AutopilotNode node(o);
+  auto pump = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      r.run_once(1);
+      node.reactor().run_once(1);
+    }
+  };
+  for (int i = 0; i < 2000 && !sim.connected(); ++i) pump(1);
+  ASSERT_TRUE(sim.connected());
+  // one lockstep step, so the autopilot speaks on its links and the companion knows where it is
+  mavlink::HilSensor step;
+  step.time_usec = 4000;
+  step.zacc = -9.81f;
+  step.fields_updated = 0x1FFF;
+  const mavlink::Frame sf = mavlink::pack(step, 1, 200, 0);
+  ASSERT_TRUE(sim.send(sf.data(), sf.size()));
+  for (int i = 0; i < 2000 && companion.peer_count() == 0; ++i) pump(1);
+  ASSERT_EQ(companion.peer_count(), 1u);
+
+  mavlink::CommandLong ask;
+  ask.target_system = 1;
+  ask.target_component = 100;  // the camera
+  ask.command = 512;
+  ask.param1 = 259;
+  const mavlink::Frame to_camera = mavlink::pack(ask, 1, 191, 0);
+  ask.target_component = 1;  // the autopilot itself
+  ask.param1 = 148;
+  const mavlink::Frame to_autopilot = mavlink::pack(ask, 1, 191, 1);
+  ASSERT_TRUE(companion.send(to_camera.data(), to_camera.size()));
+  ASSERT_TRUE(companion.send(to_autopilot.data(), to_autopilot.size()));
+  mavlink::CameraInformation info;
+  info.focal_length = 4.0f;
+  const mavlink::Frame answer = mavlink::pack(info, 1, 100, 0);
+  pump(200);
+  ASSERT_TRUE(sim.send(answer.data(), answer.size()));
+  pump(200);
+}
+
+TEST(AutopilotNode, ForwardsBetweenItsLinksAsPx4Does) {
+  int camera = 0, autopilot = 0, info = 0;
+  forwarding_run(true, &camera, &autopilot, &info);
+  EXPECT_EQ(camera, 1);
+  EXPECT_EQ(autopilot, 0);
+  EXPECT_EQ(info, 1);
+  camera = autopilot = info = 0;
+  forwarding_run(false, &camera, &autopilot, &info);
+  EXPECT_EQ(camera, 0);
+  EXPECT_EQ(autopilot, 0);
+  EXPECT_EQ(info, 0);
+}
+
 }  // namespace
 }  // namespace hilsim::autopilot

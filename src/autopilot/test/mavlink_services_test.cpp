@@ -231,6 +231,27 @@ TEST_F(ServicesTest, FramesForOthersAreIgnored) {
   EXPECT_EQ(services->counters().not_for_us, 3u);
 }
 
+TEST(Forwarding, WhatIsNotForTheAutopilotAloneIsForwarded) {
+  VehicleIdentity self;
+  self.sysid = 3;
+  self.compid = 1;
+  auto frame = [](std::uint8_t sys, std::uint8_t comp, std::uint8_t target_sys, std::uint8_t target_comp) {
+    CommandLong c;
+    c.command = MAV_CMD_REQUEST_MESSAGE;
+    c.target_system = target_sys;
+    c.target_component = target_comp;
+    return mavlink::pack(c, sys, comp, 0);
+  };
+  EXPECT_FALSE(should_forward(frame(3, 191, 3, 1), self));  // the companion to the autopilot
+  EXPECT_TRUE(should_forward(frame(3, 191, 3, 100), self));  // the companion to the camera
+  EXPECT_TRUE(should_forward(frame(255, 190, 3, 0), self));  // to every component of ours
+  EXPECT_TRUE(should_forward(frame(255, 190, 0, 0), self));  // broadcast
+  EXPECT_TRUE(should_forward(frame(255, 190, 7, 1), self));  // another vehicle
+  EXPECT_FALSE(should_forward(frame(3, 1, 0, 0), self));  // our own, echoed back
+  Heartbeat hb;  // no target fields: broadcast
+  EXPECT_TRUE(should_forward(mavlink::pack(hb, 3, 191, 0), self));
+}
+
 TEST_F(ServicesTest, SetMessageIntervalChangesOneLinksRate) {
   auto sys_status_count = [&](int link) { return messages<SysStatus>(services->outbox(link)).size(); };
   run(0, 5000000);

@@ -112,5 +112,57 @@ TEST(VehicleLink, LandingTargetAndSetpointFramesCarryTheTargetInLocalNed) {
   EXPECT_FLOAT_EQ(c.param2, 6.0f);
 }
 
+// The camera's calibration from CAMERA_INFORMATION, asked of its own
+// component; what other components say does not move the vehicle's state.
+TEST(VehicleLink, CameraInformationGivesThePinholeOfTheCameraAskedFor) {
+  VehicleLink link;
+  link.handle(heartbeat(4, mavlink::MAV_AUTOPILOT_PX4, false, kPx4ModeLoiter));
+  const mavlink::Frame ask = link.request_camera_information(100);
+  mavlink::CommandLong c;
+  ASSERT_TRUE(mavlink::unpack(ask, c));
+  EXPECT_EQ(c.command, mavlink::MAV_CMD_REQUEST_MESSAGE);
+  EXPECT_EQ(c.param1, static_cast<float>(mavlink::CameraInformation::kId));
+  EXPECT_EQ(c.target_system, 4);
+  EXPECT_EQ(c.target_component, 100);
+  EXPECT_FALSE(link.camera_intrinsics());
+
+  mavlink::CameraInformation info;
+  info.focal_length = 4.0f;  // mm
+  info.sensor_size_h = 6.4f;
+  info.sensor_size_v = 4.0f;
+  info.resolution_h = 640;
+  info.resolution_v = 480;
+  link.handle(mavlink::pack(info, 4, 101, 0));  // another camera: not the one asked
+  link.handle(mavlink::pack(info, 5, 100, 0));  // another vehicle's
+  EXPECT_FALSE(link.camera_intrinsics());
+  link.handle(mavlink::pack(info, 4, 100, 0));
+  ASSERT_TRUE(link.camera_intrinsics());
+  EXPECT_DOUBLE_EQ(link.camera_intrinsics()->fx, 400.0);
+  EXPECT_DOUBLE_EQ(link.camera_intrinsics()->fy, 480.0);
+  EXPECT_DOUBLE_EQ(link.camera_intrinsics()->cx, 320.0);
+  EXPECT_DOUBLE_EQ(link.camera_intrinsics()->cy, 240.0);
+  EXPECT_EQ(link.camera_width(), 640);
+
+  // a camera's heartbeat and a position from another component change nothing
+  mavlink::Heartbeat cam;
+  cam.type = 30;  // MAV_TYPE_CAMERA
+  cam.autopilot = mavlink::MAV_AUTOPILOT_INVALID;
+  link.handle(mavlink::pack(cam, 4, 100, 0));
+  mavlink::LocalPositionNed p;
+  p.time_boot_ms = 1000;
+  link.handle(mavlink::pack(p, 4, 100, 0));
+  EXPECT_FALSE(link.latest());
+  EXPECT_EQ(link.telemetry().compid, 1);
+  EXPECT_EQ(link.telemetry().custom_mode, kPx4ModeLoiter);
+
+  // a message without a pinhole (zero sensor) is not a calibration
+  VehicleLink other;
+  other.handle(heartbeat(4, mavlink::MAV_AUTOPILOT_PX4, false, 0));
+  (void)other.request_camera_information(100);
+  info.sensor_size_h = 0;
+  other.handle(mavlink::pack(info, 4, 100, 0));
+  EXPECT_FALSE(other.camera_intrinsics());
+}
+
 }  // namespace
 }  // namespace hilsim::companion

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <thread>
 
@@ -517,6 +518,7 @@ TEST(Cameras, AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter) {
   sockaddr_in hilsim{};
   bool heard = false, acked = false, requested = false;
   std::string uri, model;
+  mavlink::CameraInformation info;
   std::uint8_t seq = 0;
   auto send_request = [&](std::uint32_t msgid) {
     mavlink::CommandLong c;
@@ -545,7 +547,10 @@ TEST(Cameras, AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter) {
             mavlink::VideoStreamInformation v;
             if (mavlink::unpack(f, v)) uri = std::string(v.uri.data(), strnlen(v.uri.data(), v.uri.size()));
             mavlink::CameraInformation ci;
-            if (mavlink::unpack(f, ci)) model = std::string(reinterpret_cast<const char*>(ci.model_name.data()));
+            if (mavlink::unpack(f, ci)) {
+              model = std::string(reinterpret_cast<const char*>(ci.model_name.data()));
+              info = ci;
+            }
           });
         }
         if (heard && !requested) {
@@ -562,6 +567,12 @@ TEST(Cameras, AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter) {
   EXPECT_TRUE(acked);
   EXPECT_EQ(uri, "udp://0.0.0.0:" + std::to_string(video_port));
   EXPECT_EQ(model, "down");
+  // the calibration a receiver recovers: f = focal_length / sensor size * resolution
+  const double f_px = 60.0 / std::tan(30.0 * M_PI / 180.0);  // 120 rows over a 60 degree vertical view
+  EXPECT_EQ(info.resolution_h, 160);
+  EXPECT_EQ(info.resolution_v, 120);
+  EXPECT_NEAR(info.focal_length / info.sensor_size_h * info.resolution_h, f_px, 1e-3);
+  EXPECT_NEAR(info.focal_length / info.sensor_size_v * info.resolution_v, f_px, 1e-3);
 }
 
 }  // namespace
