@@ -51,12 +51,18 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
   # the same landing at dusk (a low, warm sun) and in fog (every preset is in the detector's tests)
   add_test(NAME case_study.vision_landing_at_dusk COMMAND ${demo} --lighting dusk --out ${cs_out}/cs-dusk)
   add_test(NAME case_study.vision_landing_in_fog COMMAND ${demo} --lighting fog --out ${cs_out}/cs-fog)
+  # and under the other presets: a morning sun, an overcast sky, night (the vehicle's own light is the scene's)
+  add_test(NAME case_study.vision_landing_in_the_morning COMMAND ${demo} --lighting morning --out ${cs_out}/cs-morning)
+  add_test(NAME case_study.vision_landing_overcast COMMAND ${demo} --lighting overcast --out ${cs_out}/cs-overcast)
+  add_test(NAME case_study.vision_landing_at_night COMMAND ${demo} --lighting night --out ${cs_out}/cs-night)
   # three vehicles on three pads at once, three companions, one ground station
   add_test(NAME case_study.three_vehicles_three_pads
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/case_study_fleet.sh --build ${PROJECT_BINARY_DIR} --out ${cs_out}/cs-fleet)
   set_tests_properties(case_study.vision_landing_landing_target case_study.vision_landing_offboard
                        case_study.offset_approach_stronger_wind case_study.walker_crosses_the_pad
                        case_study.vision_landing_at_dusk case_study.vision_landing_in_fog
+                       case_study.vision_landing_in_the_morning case_study.vision_landing_overcast
+                       case_study.vision_landing_at_night
                        case_study.three_vehicles_three_pads
                        PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

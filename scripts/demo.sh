@@ -129,7 +129,12 @@ trap cleanup EXIT
 
 echo "demo: the case study — hilsim core, $autopilot autopilot, companion ($guidance), ground station (logs in $out/)"
 if [ "$autopilot" = px4 ]; then
-  # hilsim starts PX4 (none_iris airframe + scenarios/px4/x500.env); its log is the "autopilot" log here
+  # hilsim starts PX4 (none_iris airframe + scenarios/px4/x500.env); its log is the "autopilot" log here.
+  # The case study's PX4 parameters (scenarios/px4/vision_landing.env: the landing crawl and the
+  # velocity loop) reach PX4 through the environment; one already set there wins.
+  while IFS='=' read -r key value; do
+    case "$key" in PX4_PARAM_*) [ -z "${!key:-}" ] && export "$key=$value" ;; esac
+  done < scenarios/px4/vision_landing.env
   "$bin/hilsim" run "$scenario" --timing-log "$out/timing" --quiet --px4 "$px4_build" --px4-out "$out/px4" "${web_args[@]}" \
     > "$out/core.txt" 2> "$out/core.log" &
   core=$!

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The case study with an unmodified PX4 SITL (started by hilsim): PX4's own
-# precland on hilsim-companion's LANDING_TARGET. PX4 lands within 3-6 cm
-# here (docs/case-study.md), so this test's error target is 8 cm.
+# precland on hilsim-companion's LANDING_TARGET, with the case study's PX4
+# parameters (scenarios/px4/vision_landing.env). PX4 lands within 1.2-4.9 cm
+# here (docs/case-study.md, five seeds); this test's error target is 6 cm,
+# the demo's 5 cm plus room for the turbulence's scatter.
 # usage: px4_case_study_test.sh HILSIM_BUILD_DIR [--guidance offboard]
 # needs HILSIM_PX4_BUILD=<PX4-Autopilot>/build/px4_sitl_default; without it:
 # exit 77, which ctest reports as skipped, never as passed.
@@ -18,5 +20,5 @@ if [ ! -x "$px4/bin/px4" ]; then
   exit 1
 fi
 pkill -x px4 2>/dev/null
-exec "$(dirname "$0")/demo.sh" --no-setup --build "$build" --autopilot px4 --px4 "$px4" --max-error-cm 8 \
+exec "$(dirname "$0")/demo.sh" --no-setup --build "$build" --autopilot px4 --px4 "$px4" --max-error-cm 6 \
   --out "$build/test-out/cs-px4$([ $# -gt 0 ] && echo -offboard)" "$@"
