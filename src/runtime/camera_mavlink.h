@@ -1,19 +1,37 @@
 #pragma once
-// The MAVLink camera protocol for a vehicle's simulated cameras, so a ground
-// station discovers them as it discovers a real drone's (QGroundControl):
-// each camera is component 100 + i (MAV_COMP_ID_CAMERA..) of the vehicle's
-// system, sends a HEARTBEAT (MAV_TYPE_CAMERA) once a second of sim time, and
-// answers MAV_CMD_REQUEST_MESSAGE for CAMERA_INFORMATION (259) and
+// The MAVLink camera and gimbal protocols for a vehicle's simulated cameras,
+// so a ground station discovers and points them as it does a real drone's
+// (QGroundControl): each camera is component 100 + i (MAV_COMP_ID_CAMERA..)
+// of the vehicle's system and the gimbal manager of its own gimbal (the
+// gimbal device id is the same component).
+//
+// Camera: a HEARTBEAT (MAV_TYPE_CAMERA) once a second of sim time;
+// MAV_CMD_REQUEST_MESSAGE for CAMERA_INFORMATION (259) and
 // VIDEO_STREAM_INFORMATION (269) — also the older
 // MAV_CMD_REQUEST_CAMERA_INFORMATION (521) and
-// MAV_CMD_REQUEST_VIDEO_STREAM_INFORMATION (2504) — with a COMMAND_ACK and
-// the message; the stream URI is udp://0.0.0.0:PORT of the camera's video.
-// Gimbal: MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW (1000: pitch, yaw in degrees,
-// yaw relative to the heading) and MAV_CMD_DO_MOUNT_CONTROL (205: pitch,
-// roll, yaw) to a camera point it (a stabilized gimbal from then on), moving
-// at most `kSlewDegPerS` per second of sim time, pitch within [-120, 30]
-// and roll within +-45 degrees. Other commands to a camera are acknowledged
-// UNSUPPORTED. Needs hilsim to route the vehicle's MAVLink (link.route_mavlink).
+// MAV_CMD_REQUEST_VIDEO_STREAM_INFORMATION (2504) — answered with a
+// COMMAND_ACK and the message; the stream URI is udp://0.0.0.0:PORT.
+//
+// Gimbal (protocol v2, plus the older DO_MOUNT_CONTROL):
+//   GIMBAL_MANAGER_SET_ATTITUDE (282)  a quaternion (roll and pitch held in
+//       the Earth frame; yaw relative to the heading, or fixed to North with
+//       GIMBAL_MANAGER_FLAGS_YAW_LOCK / _YAW_IN_EARTH_FRAME), or with q NaN
+//       angular rates, which move the target for kRateHoldS of sim time
+//       after each message (a stick that stops sending stops the gimbal);
+//       _NEUTRAL / _RETRACT: back to the camera's configured attitude
+//   MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW (1000)  pitch, yaw in degrees (or
+//       rates in deg/s when the angles are NaN), param5 the same flags
+//   MAV_CMD_DO_MOUNT_CONTROL (205)  pitch, roll, yaw in degrees
+//   MAV_CMD_DO_GIMBAL_MANAGER_CONFIGURE (1001)  who is in primary control
+//   MAV_CMD_REQUEST_MESSAGE (280)  GIMBAL_MANAGER_INFORMATION: the axes, the
+//       limits (roll +-45, pitch -120..30, yaw any) and the lock/follow modes
+//   GIMBAL_MANAGER_STATUS (281) and GIMBAL_DEVICE_ATTITUDE_STATUS (285,
+//       yaw in the vehicle frame with delta_yaw = the heading) at 5 Hz of sim
+//       time for every camera on a gimbal (configured stabilized, or
+//       commanded: a fixed mount becomes a stabilized gimbal when pointed)
+// The gimbal moves at most kSlewDegPerS per second of sim time on each axis.
+// Other commands to a camera are acknowledged UNSUPPORTED. Needs hilsim to
+// route the vehicle's MAVLink (link.route_mavlink).
 //
 // Thread safety: none; the vehicle's thread.
 
@@ -31,17 +49,31 @@ class CameraMavlink {
  public:
   static constexpr std::uint8_t kFirstComponent = 100;  // MAV_COMP_ID_CAMERA
   static constexpr double kSlewDegPerS = 90.0;
+  static constexpr double kRateHoldS = 0.5;
+  static constexpr double kRollLimitDeg = 45.0, kPitchMinDeg = -120.0, kPitchMaxDeg = 30.0;
   CameraMavlink(std::uint8_t sysid, std::vector<render::CameraConfig> cameras);
 
-  // the gimbals' angles after dt of sim time (one Vec3 per camera; x NaN: never commanded)
-  const Vec3* gimbal_step(double dt_s);
+  // the gimbals' angles at sim time t, dt after the last step, for a vehicle
+  // heading (deg): one (roll, pitch, yaw relative to the heading) per camera,
+  // x NaN: never commanded
+  const Vec3* gimbal_step(TimeNs t_ns, double dt_s, double heading_deg);
 
-  // heartbeats due at sim time t (one per camera per second)
+  // heartbeats (1 Hz) and gimbal status (5 Hz) due at sim time t
   template <class Post>
   void tick(TimeNs t_ns, Post&& post) {
-    if (cameras_.empty() || (next_heartbeat_ns_ >= 0 && t_ns < next_heartbeat_ns_)) return;
-    next_heartbeat_ns_ = t_ns + kNsPerS;
-    for (std::size_t i = 0; i < cameras_.size(); ++i) post(heartbeat(i));
+    if (cameras_.empty()) return;
+    if (next_heartbeat_ns_ < 0 || t_ns >= next_heartbeat_ns_) {
+      next_heartbeat_ns_ = t_ns + kNsPerS;
+      for (std::size_t i = 0; i < cameras_.size(); ++i) post(heartbeat(i));
+    }
+    if (next_status_ns_ < 0 || t_ns >= next_status_ns_) {
+      next_status_ns_ = t_ns + kNsPerS / 5;
+      for (std::size_t i = 0; i < cameras_.size(); ++i) {
+        if (!on_gimbal(i)) continue;
+        post(manager_status(i, t_ns));
+        post(device_attitude(i, t_ns));
+      }
+    }
   }
   // a frame from the router: true when it was for one of the cameras (answered through post)
   template <class Post>
@@ -54,14 +86,36 @@ class CameraMavlink {
     return true;
   }
 
+  // for tests and the web view: where gimbal i points now, and who controls it
+  Vec3 gimbal_now_deg(std::size_t i) const { return gimbal_now_[i]; }
+  bool on_gimbal(std::size_t i) const { return cameras_[i].stabilized || std::isfinite(gimbal_target_[i].x()); }
+
  private:
+  struct Control {
+    bool yaw_earth = false;  // yaw fixed to North (target_yaw_earth_deg), not following the heading
+    double yaw_earth_deg = 0;
+    Vec3 rate_deg_s = Vec3::Zero();  // rate control: roll, pitch, yaw
+    TimeNs rate_until_ns = -1;
+    std::uint8_t primary_sysid = 0, primary_compid = 0, secondary_sysid = 0, secondary_compid = 0;
+    std::uint32_t flags = 0;  // GIMBAL_MANAGER_FLAGS last applied
+  };
   mavlink::Frame heartbeat(std::size_t camera);
+  mavlink::Frame manager_status(std::size_t camera, TimeNs t_ns);
+  mavlink::Frame device_attitude(std::size_t camera, TimeNs t_ns);
   int answer(const mavlink::Frame& f, TimeNs t_ns, int* camera, mavlink::Frame* replies);
+  int answer_command(const mavlink::Frame& f, TimeNs t_ns, int* camera, mavlink::Frame* replies);
+  bool set_attitude(const mavlink::Frame& f, TimeNs t_ns, int* camera);
+  Vec3 neutral_deg(std::size_t camera) const;
+  // point camera i: angles in degrees (roll, pitch NaN: keep; yaw NaN: keep), with the manager flags
+  void point(std::size_t camera, double roll, double pitch, double yaw, std::uint32_t flags);
   std::uint8_t sysid_;
   std::vector<render::CameraConfig> cameras_;
   std::vector<std::uint8_t> seq_;
   std::vector<Vec3> gimbal_now_, gimbal_target_;
-  TimeNs next_heartbeat_ns_ = -1;
+  std::vector<Control> control_;
+  TimeNs next_heartbeat_ns_ = -1, next_status_ns_ = -1;
+  TimeNs now_ns_ = 0;  // sim time of the last step
+  double heading_deg_ = 0;  // the vehicle's, at the last step
 };
 
 }  // namespace hilsim::runtime

@@ -612,10 +612,16 @@ void VehicleSession::step_vehicle() {
     exchange_world_ns_ += dt_world;
     if (camera_mavlink_ && config_.link.route_mavlink)
       camera_mavlink_->tick(vehicle_->time_ns(), [&](const mavlink::Frame& hb) { post_to_router(hb); });
-    if (cameras_ && cameras_->any(camera_index_))
+    if (cameras_ && cameras_->any(camera_index_)) {
+      const Vec3* gimbals = nullptr;
+      if (camera_mavlink_) {
+        const Mat3 R = st.q_ned_body.toRotationMatrix();
+        const double heading_deg = std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
+        gimbals = camera_mavlink_->gimbal_step(vehicle_->time_ns(), 1.0 / vehicle_->sim_rate_hz(), heading_deg);
+      }
       cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,
-                        options_.sync == SyncMode::kLockstep,
-                        camera_mavlink_ ? camera_mavlink_->gimbal_step(1.0 / vehicle_->sim_rate_hz()) : nullptr);
+                        options_.sync == SyncMode::kLockstep, gimbals);
+    }
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
     return;

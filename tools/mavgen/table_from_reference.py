@@ -120,6 +120,9 @@ ENUM_TYPES = {
     "POSITION_TARGET_TYPEMASK": "std::uint16_t",
     "VIDEO_STREAM_STATUS_FLAGS": "std::uint16_t",
     "MAV_SYS_STATUS_SENSOR": "std::uint32_t",
+    "GIMBAL_MANAGER_FLAGS": "std::uint32_t",
+    "GIMBAL_DEVICE_FLAGS": "std::uint16_t",
+    "GIMBAL_MANAGER_CAP_FLAGS": "std::uint32_t",
 }
 
 # enums the project uses that the reference's section 4 does not list (values from common.xml)
@@ -135,13 +138,26 @@ EXTRA_ENUMS = [
         "ATTITUDE_STABILIZATION", "YAW_POSITION", "Z_ALTITUDE_CONTROL", "XY_POSITION_CONTROL", "MOTOR_OUTPUTS",
         "RC_RECEIVER", "3D_GYRO2", "3D_ACCEL2", "3D_MAG2", "GEOFENCE", "AHRS", "TERRAIN", "REVERSE_MOTOR",
         "LOGGING", "BATTERY", "PROXIMITY", "SATCOM", "PREARM_CHECK", "OBSTACLE_AVOIDANCE", "PROPULSION"])]),
+    # gimbal protocol v2, for the cameras' gimbals (GIMBAL_DEVICE_FLAGS has the same low bits)
+    ("GIMBAL_MANAGER_FLAGS", True, [(1 << k, "GIMBAL_MANAGER_FLAGS_" + n) for k, n in enumerate([
+        "RETRACT", "NEUTRAL", "ROLL_LOCK", "PITCH_LOCK", "YAW_LOCK", "YAW_IN_VEHICLE_FRAME", "YAW_IN_EARTH_FRAME",
+        "ACCEPTS_YAW_IN_EARTH_FRAME", "RC_EXCLUSIVE", "RC_MIXED"])]),
+    ("GIMBAL_DEVICE_FLAGS", True, [(1 << k, "GIMBAL_DEVICE_FLAGS_" + n) for k, n in enumerate([
+        "RETRACT", "NEUTRAL", "ROLL_LOCK", "PITCH_LOCK", "YAW_LOCK", "YAW_IN_VEHICLE_FRAME", "YAW_IN_EARTH_FRAME",
+        "ACCEPTS_YAW_IN_EARTH_FRAME", "RC_EXCLUSIVE", "RC_MIXED"])]),
+    ("GIMBAL_MANAGER_CAP_FLAGS", True, [(1 << k, "GIMBAL_MANAGER_CAP_FLAGS_" + n) for k, n in enumerate([
+        "HAS_RETRACT", "HAS_NEUTRAL", "HAS_ROLL_AXIS", "HAS_ROLL_FOLLOW", "HAS_ROLL_LOCK", "HAS_PITCH_AXIS",
+        "HAS_PITCH_FOLLOW", "HAS_PITCH_LOCK", "HAS_YAW_AXIS", "HAS_YAW_FOLLOW", "HAS_YAW_LOCK",
+        "SUPPORTS_INFINITE_YAW", "SUPPORTS_YAW_IN_EARTH_FRAME", "HAS_RC_INPUTS"])]),
 ]
 
 
 # values of listed enums that the reference leaves out (from common.xml), for the reference autopilot
 EXTRA_VALUES = {
     "MAV_CMD": [(18, "MAV_CMD_NAV_LOITER_TURNS"), (95, "MAV_CMD_NAV_LAST"), (178, "MAV_CMD_DO_CHANGE_SPEED"),
-                (193, "MAV_CMD_DO_PAUSE_CONTINUE"), (224, "MAV_CMD_DO_SET_MISSION_CURRENT")],
+                (193, "MAV_CMD_DO_PAUSE_CONTINUE"), (205, "MAV_CMD_DO_MOUNT_CONTROL"),
+                (224, "MAV_CMD_DO_SET_MISSION_CURRENT"), (1000, "MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW"),
+                (1001, "MAV_CMD_DO_GIMBAL_MANAGER_CONFIGURE")],
     "MAV_FRAME": [(2, "MAV_FRAME_MISSION")],
 }
 

@@ -524,6 +524,55 @@
       <field type="uint8_t" name="encoding" enum="VIDEO_STREAM_ENCODING">Encoding.</field>
       <field type="uint8_t" name="camera_device_id">Camera id behind an autopilot (1-6), 0 for a MAVLink camera.</field>
     </message>
+    <message id="280" name="GIMBAL_MANAGER_INFORMATION">
+      <description>What a gimbal manager can do: capabilities and angle limits.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint32_t" name="cap_flags" enum="GIMBAL_MANAGER_CAP_FLAGS" display="bitmask">Capabilities.</field>
+      <field type="uint8_t" name="gimbal_device_id">Gimbal device managed (component id, or 1-6).</field>
+      <field type="float" name="roll_min" units="rad">Lowest roll (positive: right).</field>
+      <field type="float" name="roll_max" units="rad">Highest roll.</field>
+      <field type="float" name="pitch_min" units="rad">Lowest pitch (positive: up).</field>
+      <field type="float" name="pitch_max" units="rad">Highest pitch.</field>
+      <field type="float" name="yaw_min" units="rad">Lowest yaw (positive: right).</field>
+      <field type="float" name="yaw_max" units="rad">Highest yaw.</field>
+    </message>
+    <message id="281" name="GIMBAL_MANAGER_STATUS">
+      <description>A gimbal manager's flags and who controls it, at a low rate.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint32_t" name="flags" enum="GIMBAL_MANAGER_FLAGS" display="bitmask">Flags applied now.</field>
+      <field type="uint8_t" name="gimbal_device_id">Gimbal device managed.</field>
+      <field type="uint8_t" name="primary_control_sysid">System in primary control, 0 none.</field>
+      <field type="uint8_t" name="primary_control_compid">Component in primary control, 0 none.</field>
+      <field type="uint8_t" name="secondary_control_sysid">System in secondary control, 0 none.</field>
+      <field type="uint8_t" name="secondary_control_compid">Component in secondary control, 0 none.</field>
+    </message>
+    <message id="282" name="GIMBAL_MANAGER_SET_ATTITUDE">
+      <description>Point a gimbal: an attitude quaternion and/or angular rates (NaN where unused).</description>
+      <field type="uint8_t" name="target_system">Target system.</field>
+      <field type="uint8_t" name="target_component">Target component.</field>
+      <field type="uint32_t" name="flags" enum="GIMBAL_MANAGER_FLAGS" display="bitmask">Flags to use.</field>
+      <field type="uint8_t" name="gimbal_device_id">Gimbal device addressed, 0 all.</field>
+      <field type="float[4]" name="q">Attitude w, x, y, z; NaN for rate control.</field>
+      <field type="float" name="angular_velocity_x" units="rad/s">Roll rate, NaN unused.</field>
+      <field type="float" name="angular_velocity_y" units="rad/s">Pitch rate (positive up), NaN unused.</field>
+      <field type="float" name="angular_velocity_z" units="rad/s">Yaw rate (positive right), NaN unused.</field>
+    </message>
+    <message id="285" name="GIMBAL_DEVICE_ATTITUDE_STATUS">
+      <description>A gimbal device's attitude, at a low rate.</description>
+      <field type="uint8_t" name="target_system">Target system, 0 broadcast.</field>
+      <field type="uint8_t" name="target_component">Target component, 0 broadcast.</field>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint16_t" name="flags" enum="GIMBAL_DEVICE_FLAGS" display="bitmask">Flags set now.</field>
+      <field type="float[4]" name="q">Attitude w, x, y, z, in the frame the flags say.</field>
+      <field type="float" name="angular_velocity_x" units="rad/s">Roll rate, NaN unknown.</field>
+      <field type="float" name="angular_velocity_y" units="rad/s">Pitch rate, NaN unknown.</field>
+      <field type="float" name="angular_velocity_z" units="rad/s">Yaw rate, NaN unknown.</field>
+      <field type="uint32_t" name="failure_flags" enum="GIMBAL_DEVICE_ERROR_FLAGS" display="bitmask">Failures, 0 none.</field>
+      <extensions/>
+      <field type="float" name="delta_yaw" units="rad">Yaw between the Earth-frame and vehicle-frame quaternions.</field>
+      <field type="float" name="delta_yaw_velocity" units="rad/s">Its rate.</field>
+      <field type="uint8_t" name="gimbal_device_id">Device id when the manager sends this for a non-MAVLink gimbal, else 0.</field>
+    </message>
     <message id="330" name="OBSTACLE_DISTANCE">
       <description>Obstacle distances around the vehicle, in sectors of a circle.</description>
       <field type="uint64_t" name="time_usec" units="us">Timestamp.</field>

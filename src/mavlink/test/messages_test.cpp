@@ -20,8 +20,8 @@ using namespace hilsim::mavlink::testing;
 TEST(Messages, AllRequestedMessagesAreTyped) {
   std::set<std::string> names;
   for_each_message_type([&](auto tag) { names.insert(decltype(tag)::type::kName); });
-  EXPECT_EQ(names.size(), 43u);
-  EXPECT_EQ(kTypedMessageCount, 43u);
+  EXPECT_EQ(names.size(), 47u);
+  EXPECT_EQ(kTypedMessageCount, 47u);
   for (const char* n : {"HEARTBEAT",
                         "SYS_STATUS",
                         "SYSTEM_TIME",
@@ -64,7 +64,11 @@ TEST(Messages, AllRequestedMessagesAreTyped) {
                         "MANUAL_CONTROL",
                         "STATUSTEXT",
                         "CAMERA_INFORMATION",
-                        "VIDEO_STREAM_INFORMATION"}) {
+                        "VIDEO_STREAM_INFORMATION",
+                        "GIMBAL_MANAGER_INFORMATION",
+                        "GIMBAL_MANAGER_STATUS",
+                        "GIMBAL_MANAGER_SET_ATTITUDE",
+                        "GIMBAL_DEVICE_ATTITUDE_STATUS"}) {
     EXPECT_TRUE(names.count(n)) << n;
   }
 }
