@@ -14,8 +14,10 @@
 
 #include "core_test_support.h"
 #include "mavlink/encoder.h"
+#include "mavlink/enums.h"
 #include "mavlink/messages.h"
 #include "mavlink/parser.h"
+#include "math/rotation.h"
 #include "runtime/core.h"
 
 namespace hilsim::runtime {
@@ -606,7 +608,9 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
   core.start();
   mavlink::Parser parser;
   sockaddr_in hilsim{};
-  bool heard = false, sent = false, acked = false;
+  bool heard = false, sent = false, acked = false, sent_v2 = false;
+  int attitude_status = 0;
+  double azimuth_deg = 0;
   std::int64_t sent_at_ns = 0;
   double pitch_deg = -90, first_pitch_after = 0;
   std::int64_t reached_ns = -1;
@@ -627,6 +631,7 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
             }
             mavlink::CommandAck a;
             if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 1000 && a.result == 0) acked = true;
+            if (f.msgid == mavlink::GimbalDeviceAttitudeStatus::kId && f.compid == 100) ++attitude_status;
           });
         }
         if (heard && !sent) {
@@ -641,10 +646,25 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
           sent = true;
           sent_at_ns = h.sim_time_ns;
         }
+        if (reached_ns >= 0 && !sent_v2) {
+          // then gimbal protocol v2: 20 degrees down, yaw locked to East
+          mavlink::GimbalManagerSetAttitude m;
+          m.target_system = 1;
+          m.target_component = 100;
+          m.flags = mavlink::GIMBAL_MANAGER_FLAGS_YAW_LOCK;
+          const Quat q = quat_from_euler({0.0, -20.0 * kPi / 180.0, 90.0 * kPi / 180.0});
+          m.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+                 static_cast<float>(q.z())};
+          m.angular_velocity_x = m.angular_velocity_y = m.angular_velocity_z = NAN;
+          const mavlink::Frame f = mavlink::pack(m, 255, 190, 1);
+          sendto(fd, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&hilsim), sizeof hilsim);
+          sent_v2 = true;
+        }
         while (shm.read_newest(h, px)) {
           const Quat q(h.camera_q[0], h.camera_q[1], h.camera_q[2], h.camera_q[3]);
           const Vec3 axis = q * Vec3::UnitX();
           pitch_deg = -std::asin(axis.z()) * 180.0 / kPi;
+          azimuth_deg = std::atan2(axis.y(), axis.x()) * 180.0 / kPi;
           if (sent && first_pitch_after == 0 && pitch_deg > -89) first_pitch_after = pitch_deg;
           if (reached_ns < 0 && std::abs(pitch_deg + 45) < 0.5) reached_ns = h.sim_time_ns;
         }
@@ -653,12 +673,15 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
       30);
   core.stop();
   EXPECT_TRUE(acked);
-  EXPECT_NEAR(pitch_deg, -45, 0.5) << "the camera looks 45 degrees down at the end";
   ASSERT_GE(reached_ns, 0);
   // 45 degrees at 90 deg/s: at least half a second after the command
   EXPECT_GE(reached_ns - sent_at_ns, s_to_ns(0.45));
   EXPECT_GT(first_pitch_after, -89.0);
   EXPECT_LT(first_pitch_after, -46.0) << "it slews, it does not jump";
+  EXPECT_TRUE(sent_v2);
+  EXPECT_NEAR(pitch_deg, -20, 0.5) << "GIMBAL_MANAGER_SET_ATTITUDE: 20 degrees down at the end";
+  EXPECT_NEAR(azimuth_deg, 90, 0.5) << "looking East";
+  EXPECT_GE(attitude_status, 5) << "GIMBAL_DEVICE_ATTITUDE_STATUS at 5 Hz";
 }
 
 }  // namespace
