@@ -136,16 +136,29 @@ bool UdpFrameReceiver::on_datagram(const std::uint8_t* d, std::size_t n, FrameHe
   const std::uint32_t total = get_u32(d + 20);
   const std::size_t len = n - kChunkHeaderSize;
   const std::size_t off = static_cast<std::size_t>(chunk) * kChunkPayload;
-  if (chunks == 0 || chunk >= chunks || total < kFrameHeaderSize || total > (64u << 20) ||
+  if (chunks == 0 || chunk >= chunks || total < kFrameHeaderSize || total > kMaxFrameBytes ||
       (total + kChunkPayload - 1) / kChunkPayload != chunks || off + len > total ||
       (chunk + 1 < chunks && len != kChunkPayload)) {
     ++bad_;
     return false;
   }
-  Partial& p = partial_[camera];
+  auto it = partial_.find(camera);
+  if (it == partial_.end()) {
+    if (partial_.size() >= kMaxCameras) {
+      ++bad_;
+      return false;
+    }
+    it = partial_.emplace(camera, Partial{}).first;
+  }
+  Partial& p = it->second;
   if (p.chunks == 0 || id != p.frame_id) {
     if (p.chunks != 0 && id < p.frame_id) return false;  // a straggler of an older frame
+    if (partial_bytes_ - p.bytes + total > kMaxPartialBytes) {
+      ++bad_;
+      return false;
+    }
     if (p.chunks != 0 && p.received < p.chunks) ++lost_;  // the older one will never complete
+    partial_bytes_ = partial_bytes_ - p.bytes + total;
     p.frame_id = id;
     p.bytes = total;
     p.chunks = chunks;

@@ -161,5 +161,49 @@ TEST(CameraUdp, AFrameIsChunkedAndReassembledAndALostChunkDropsOnlyItsFrame) {
   EXPECT_EQ(rx.frames(), 2u);
 }
 
+// chunk datagrams written by hand, as a forger would
+std::vector<std::uint8_t> chunk(std::uint16_t camera, std::uint64_t id, std::uint16_t k, std::uint16_t chunks,
+                                std::uint32_t total, std::size_t len) {
+  std::vector<std::uint8_t> d(kChunkHeaderSize + len, 0x5A);
+  auto put = [&](std::size_t at, std::uint64_t v, int bytes) {
+    for (int b = 0; b < bytes; ++b) d[at + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(v >> (8 * b));
+  };
+  put(0, 0x4B435348u, 4);
+  put(4, 1, 2);
+  put(6, camera, 2);
+  put(8, id, 8);
+  put(16, k, 2);
+  put(18, chunks, 2);
+  put(20, total, 4);
+  return d;
+}
+
+TEST(CameraUdp, ForgedDatagramsAreCountedAndCannotGrowTheReceiversMemory) {
+  UdpFrameReceiver rx{UdpFrameReceiver::Unbound{}};
+  FrameHeader h;
+  std::vector<std::uint8_t> out;
+  // the first chunk of a large frame for each of 1000 camera ids
+  const std::uint32_t total = 8u << 20;
+  const auto chunks = static_cast<std::uint16_t>((total + kChunkPayload - 1) / kChunkPayload);
+  for (std::uint16_t cam = 0; cam < 1000; ++cam) {
+    const auto d = chunk(cam, 1, 0, chunks, total, kChunkPayload);
+    EXPECT_FALSE(rx.on_datagram(d.data(), d.size(), h, out));
+  }
+  EXPECT_LE(rx.cameras_tracked(), kMaxCameras);
+  EXPECT_LE(rx.partial_bytes(), kMaxPartialBytes);
+  EXPECT_EQ(rx.bad_datagrams(), 1000u - kMaxPartialBytes / total);  // past the byte budget: dropped, counted
+  // malformed headers: short, wrong magic, wrong version, chunk past the count, size past the limit
+  std::vector<std::vector<std::uint8_t>> bad = {std::vector<std::uint8_t>(10, 0), chunk(1, 1, 0, 1, 100, 50)};
+  bad.back()[0] ^= 1;
+  bad.push_back(chunk(1, 1, 0, 1, 100, 50));
+  bad.back()[4] = 2;
+  bad.push_back(chunk(1, 1, 3, 2, 2000, 100));
+  bad.push_back(chunk(1, 1, 0, 60000, kMaxFrameBytes + 1, kChunkPayload));
+  const std::uint64_t before = rx.bad_datagrams();
+  for (const auto& d : bad) EXPECT_FALSE(rx.on_datagram(d.data(), d.size(), h, out));
+  EXPECT_EQ(rx.bad_datagrams(), before + bad.size());
+  EXPECT_EQ(rx.frames(), 0u);
+}
+
 }  // namespace
 }  // namespace hilsim::camera
