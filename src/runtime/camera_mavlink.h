@@ -35,6 +35,7 @@
 //
 // Thread safety: none; the vehicle's thread.
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
