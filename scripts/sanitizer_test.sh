@@ -22,11 +22,12 @@ run() {  # run BUILD_DIR BINARY...
 
 if [ "$which" = all ] || [ "$which" = tsan ]; then
   # the threads: SPSC queues, mailboxes and seqlocks (common), the reactor (io),
-  # the router's thread crossings, and the core's shards, ground-station and SE threads (runtime)
+  # the router's thread crossings, the camera frames' shared-memory ring between a writer and
+  # a reader thread (camera_client), and the core's shards, ground-station and SE threads (runtime)
   cmake --preset tsan >/dev/null
-  cmake --build build-tsan -j "$jobs" --target common_test io_test router_test runtime_test
+  cmake --build build-tsan -j "$jobs" --target common_test io_test router_test camera_client_test runtime_test
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp ${TSAN_OPTIONS:-}"
-  run build-tsan src/common/common_test src/io/io_test src/router/router_test
+  run build-tsan src/common/common_test src/io/io_test src/router/router_test src/camera_client/camera_client_test
   # the RTP/H.264 video tests are left out: their threads are GStreamer's and x264's, built
   # without TSan, whose internal hand-offs it cannot see (tools/tsan.supp lists the rest)
   GTEST_FILTER='-Cameras.AGroundStationDecodesTheRtpH264Video:Cameras.AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter' \
@@ -35,8 +36,9 @@ if [ "$which" = all ] || [ "$which" = tsan ]; then
 fi
 if [ "$which" = all ] || [ "$which" = asan ]; then
   cmake --preset asan >/dev/null
-  cmake --build build-asan -j "$jobs" --target common_test mavlink_test io_test router_test
+  cmake --build build-asan -j "$jobs" --target common_test mavlink_test io_test router_test camera_client_test
   ASAN_OPTIONS="detect_leaks=1 ${ASAN_OPTIONS:-}" UBSAN_OPTIONS="print_stacktrace=1 ${UBSAN_OPTIONS:-}" \
-    run build-asan src/common/common_test src/mavlink/mavlink_test src/io/io_test src/router/router_test
+    run build-asan src/common/common_test src/mavlink/mavlink_test src/io/io_test src/router/router_test \
+    src/camera_client/camera_client_test
 fi
 echo "sanitizer_test: OK"
