@@ -84,3 +84,23 @@ function(hilsim_tests name)
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${name} ENVIRONMENT "HILSIM_DATA_DIR=${HILSIM_BUILD_DATA_DIR}"
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
+
+# hilsim_fuzz(<target> SOURCE <file> LIBRARY <library under test>)
+# A libFuzzer target (cmake --preset fuzz, clang only): coverage
+# instrumentation in the library under test, the fuzzer runtime and ASan
+# only in the target.
+function(hilsim_fuzz target)
+  cmake_parse_arguments(F "" "SOURCE;LIBRARY" "" ${ARGN})
+  if(NOT HILSIM_BUILD_FUZZ)
+    return()
+  endif()
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(STATUS "HILSIM_BUILD_FUZZ needs clang; skipping ${target}")
+    return()
+  endif()
+  target_compile_options(hilsim_${F_LIBRARY} PRIVATE -fsanitize=fuzzer-no-link)
+  add_executable(${target} ${F_SOURCE})
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address)
+  target_link_libraries(${target} PRIVATE hilsim::${F_LIBRARY} hilsim_warnings)
+endfunction()

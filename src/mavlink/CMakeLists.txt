@@ -41,15 +41,4 @@ if(HILSIM_BUILD_TESTS)
 endif()
 
 # libFuzzer target, clang only: cmake --preset fuzz
-if(HILSIM_BUILD_FUZZ)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    # coverage instrumentation for the code under test, the fuzzer runtime only in the target
-    target_compile_options(hilsim_mavlink PRIVATE -fsanitize=fuzzer-no-link)
-    add_executable(mavlink_parser_fuzz fuzz/parser_fuzz.cpp)
-    target_compile_options(mavlink_parser_fuzz PRIVATE -fsanitize=fuzzer,address)
-    target_link_options(mavlink_parser_fuzz PRIVATE -fsanitize=fuzzer,address)
-    target_link_libraries(mavlink_parser_fuzz PRIVATE hilsim::mavlink hilsim_warnings)
-  else()
-    message(STATUS "mavlink: HILSIM_BUILD_FUZZ needs clang; skipping mavlink_parser_fuzz")
-  endif()
-endif()
+hilsim_fuzz(mavlink_parser_fuzz SOURCE fuzz/parser_fuzz.cpp LIBRARY mavlink)

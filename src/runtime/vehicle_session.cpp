@@ -9,6 +9,7 @@
 #include "io/clock.h"
 #include "io/io_error.h"
 #include "mavlink/enums.h"
+#include "math/rotation.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -615,8 +616,7 @@ void VehicleSession::step_vehicle() {
     if (cameras_ && cameras_->any(camera_index_)) {
       const Vec3* gimbals = nullptr;
       if (camera_mavlink_) {
-        const Mat3 R = st.q_ned_body.toRotationMatrix();
-        const double heading_deg = std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI;
+        const double heading_deg = euler_from_quat(st.q_ned_body).yaw_rad * 180.0 / M_PI;
         gimbals = camera_mavlink_->gimbal_step(vehicle_->time_ns(), 1.0 / vehicle_->sim_rate_hz(), heading_deg);
       }
       cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,

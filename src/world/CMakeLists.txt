@@ -14,14 +14,4 @@ hilsim_library(world
 hilsim_tests(world
   SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp test/protocol_test.cpp test/scene_description_test.cpp
   DEPS hilsim::world hilsim_mujoco)
-if(HILSIM_BUILD_FUZZ)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    target_compile_options(hilsim_world PRIVATE -fsanitize=fuzzer-no-link)
-    add_executable(world_protocol_fuzz fuzz/protocol_fuzz.cpp)
-    target_compile_options(world_protocol_fuzz PRIVATE -fsanitize=fuzzer,address)
-    target_link_options(world_protocol_fuzz PRIVATE -fsanitize=fuzzer,address)
-    target_link_libraries(world_protocol_fuzz PRIVATE hilsim::world hilsim_warnings)
-  else()
-    message(STATUS "world: HILSIM_BUILD_FUZZ needs clang; skipping world_protocol_fuzz")
-  endif()
-endif()
+hilsim_fuzz(world_protocol_fuzz SOURCE fuzz/protocol_fuzz.cpp LIBRARY world)
