@@ -22,6 +22,7 @@ option(HILSIM_BUILD_BENCH "build benchmarks" ON)
 option(HILSIM_BUILD_FUZZ "build libFuzzer targets (clang only)" OFF)
 
 include(cmake/HilsimHelpers.cmake)
+include(cmake/HilsimOpenCV.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

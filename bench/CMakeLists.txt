@@ -17,8 +17,11 @@ if(TARGET hilsim_runtime AND TARGET hilsim_world AND TARGET benchmark::benchmark
   add_executable(hilsim-bench-world world_bench.cpp)
   target_link_libraries(hilsim-bench-world PRIVATE hilsim::runtime hilsim::world benchmark::benchmark hilsim_warnings)
 endif()
-# cameras: frames/s per resolution, offscreen EGL rendering of worlds/landing.xml
-if(TARGET hilsim_render)
+# cameras: frames/s per resolution, offscreen EGL rendering of worlds/landing.xml; H.264, glass to glass, JPEG
+if(TARGET hilsim_render AND TARGET hilsim_runtime)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(HILSIM_BENCH_GST REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0)
   add_executable(hilsim-bench-camera camera_bench.cpp)
-  target_link_libraries(hilsim-bench-camera PRIVATE hilsim::render hilsim_warnings)
+  target_link_libraries(hilsim-bench-camera PRIVATE hilsim::render hilsim::runtime PkgConfig::HILSIM_BENCH_GST
+                                                    hilsim_warnings)
 endif()

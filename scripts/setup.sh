@@ -13,7 +13,7 @@ packages=(
   libmujoco-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   gstreamer1.0-plugins-ugly gstreamer1.0-libav
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev libexiv2-dev
   libboost-dev chromium
   python3 python3-matplotlib python3-numpy
   socat

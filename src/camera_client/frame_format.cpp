@@ -20,6 +20,8 @@ using le::put_u64;
 
 void put_f64(std::uint8_t* p, double v) { put_u64(p, std::bit_cast<std::uint64_t>(v)); }
 double get_f64(const std::uint8_t* p) { return std::bit_cast<double>(get_u64(p)); }
+void put_f32(std::uint8_t* p, float v) { put_u32(p, std::bit_cast<std::uint32_t>(v)); }
+float get_f32(const std::uint8_t* p) { return std::bit_cast<float>(get_u32(p)); }
 
 }  // namespace
 
@@ -55,6 +57,7 @@ void encode_header(const FrameHeader& h, std::uint8_t* o) {
   for (int i = 0; i < 4; ++i) put_f64(o + 160 + 8 * i, h.camera_q[static_cast<std::size_t>(i)]);
   put_u32(o + 192, h.payload_bytes);
   std::memcpy(o + 196, h.name.data(), std::min<std::size_t>(h.name.size(), 31));
+  for (int i = 0; i < 4; ++i) put_f32(o + 228 + 4 * i, h.distortion[static_cast<std::size_t>(i)]);
 }
 
 std::optional<FrameHeader> decode_header(const std::uint8_t* p, std::size_t len) {
@@ -80,6 +83,7 @@ std::optional<FrameHeader> decode_header(const std::uint8_t* p, std::size_t len)
   char name[32] = {};
   std::memcpy(name, p + 196, 31);
   h.name = name;
+  for (int i = 0; i < 4; ++i) h.distortion[static_cast<std::size_t>(i)] = get_f32(p + 228 + 4 * i);
   // sizes must agree: no reader trusts a payload length it cannot check
   if (h.width == 0 || h.height == 0 || h.width > 8192 || h.height > 8192) return std::nullopt;
   if (h.stride < h.width * bytes_per_pixel(h.format)) return std::nullopt;

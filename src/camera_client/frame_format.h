@@ -19,7 +19,8 @@
 //   136    f64 x3 camera position NED m,  160 f64 x4 camera attitude (w, x, y, z; camera x = optical axis)
 //   192    u32    payload bytes (stride * height)
 //   196    char[32] camera name (NUL padded)
-//   228    reserved (0) to 256
+//   228    f32 x4 lens distortion k1 k2 p1 p2 (radial-tangential; 0: pinhole)
+//   244    reserved (0) to 256
 //
 // Thread safety: pure functions.
 
@@ -52,6 +53,7 @@ struct FrameHeader {
   std::array<double, 4> camera_q{1, 0, 0, 0};
   std::uint32_t payload_bytes = 0;
   std::string name;  // <= 31 bytes
+  std::array<float, 4> distortion{};  // k1 k2 p1 p2, all 0 for a pinhole
 };
 
 void encode_header(const FrameHeader& h, std::uint8_t* out);  // kFrameHeaderSize bytes

@@ -1,15 +1,8 @@
 # The companion computer (paper §6): what a user's companion program runs —
-# the pad detector on the camera frames (OpenCV core + imgproc), the pad's
+# the pad detector on the camera frames (OpenCV core + imgproc, cmake/HilsimOpenCV.cmake), the pad's
 # position from the autopilot's estimate, the guidance, and the MAVLink side
 # (frames in, frames out: no I/O). The program's loop (sockets, the camera
 # client, clocks) is its own library, hilsim::companion_node, on top.
-find_path(HILSIM_OPENCV_INCLUDE opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
-find_library(HILSIM_OPENCV_CORE NAMES opencv_core REQUIRED)
-find_library(HILSIM_OPENCV_IMGPROC NAMES opencv_imgproc REQUIRED)
-find_library(HILSIM_OPENCV_IMGCODECS NAMES opencv_imgcodecs REQUIRED)
-add_library(hilsim_opencv INTERFACE)
-target_include_directories(hilsim_opencv SYSTEM INTERFACE ${HILSIM_OPENCV_INCLUDE})
-target_link_libraries(hilsim_opencv INTERFACE ${HILSIM_OPENCV_IMGPROC} ${HILSIM_OPENCV_CORE})
 hilsim_library(companion
   SOURCES pad_detector.cpp target_geometry.cpp landing_guidance.cpp vehicle_link.cpp
   DEPS hilsim::common hilsim::math hilsim::mavlink

@@ -55,7 +55,10 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
                  "udp",
                  "video",
                  "video_bitrate_kbps",
-                 "noise_std"});
+                 "noise_std",
+                 "distortion",
+                 "capture_dir",
+                 "jpeg_quality"});
   CameraConfig c;
   c.name = n.get_string("name", c.name);
   c.width = static_cast<int>(n.get_int("width", c.width, 16, 4096));
@@ -86,6 +89,18 @@ CameraConfig read_camera_config(const ConfigNode& n, double sim_rate_hz) {
   c.near_m = n.get_double("near_m", c.near_m, 1e-4, 100.0);
   c.far_m = n.get_double("far_m", c.far_m, c.near_m * 2, 1e6);
   c.noise_std = n.get_double("noise_std", c.noise_std, 0.0, 100.0);
+  if (n.has("distortion")) {
+    const ConfigNode d = n["distortion"];
+    const std::vector<double> k = n.get_vector("distortion", 4, {0, 0, 0, 0});  // k1 k2 p1 p2
+    for (std::size_t i = 0; i < 4; ++i) c.distortion[i] = k[i];
+    // beyond these the model folds back on itself inside a normal field of view
+    if (std::abs(c.distortion[0]) > 1.0 || std::abs(c.distortion[1]) > 1.0 || std::abs(c.distortion[2]) > 0.1 ||
+        std::abs(c.distortion[3]) > 0.1)
+      d.fail("expected |k1|, |k2| <= 1 and |p1|, |p2| <= 0.1");
+  }
+  c.capture_dir = n.get_string("capture_dir", c.capture_dir);
+  if (c.capture_dir.empty()) n["capture_dir"].fail("expected a directory");
+  c.jpeg_quality = static_cast<int>(n.get_int("jpeg_quality", c.jpeg_quality, 1, 100));
   c.shm = n.get_bool("shm", true);
   c.udp = n.get_string("udp", "");
   if (!c.udp.empty() && c.udp.rfind(':') == std::string::npos) n["udp"].fail("expected host:port");
@@ -148,7 +163,15 @@ std::optional<Eigen::Vector2d> project(const CameraConfig& c, const Vec3& cam_p,
                                        const Vec3& pt) {
   const Vec3 x = R_ned_cam.transpose() * (pt - cam_p);
   if (x.x() <= 1e-9) return std::nullopt;
-  return Eigen::Vector2d(c.cx + c.fx * x.y() / x.x(), c.cy + c.fy * x.z() / x.x());
+  const Eigen::Vector2d d = distort_normalized(c, Eigen::Vector2d(x.y() / x.x(), x.z() / x.x()));
+  return Eigen::Vector2d(c.cx + c.fx * d.x(), c.cy + c.fy * d.y());
+}
+
+Eigen::Vector2d distort_normalized(const CameraConfig& c, const Eigen::Vector2d& ab) {
+  const auto [k1, k2, p1, p2] = c.distortion;
+  const double a = ab.x(), b = ab.y(), r2 = a * a + b * b, radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+  return Eigen::Vector2d(a * radial + 2.0 * p1 * a * b + p2 * (r2 + 2.0 * a * a),
+                         b * radial + p1 * (r2 + 2.0 * b * b) + 2.0 * p2 * a * b);
 }
 
 }  // namespace hilsim::render

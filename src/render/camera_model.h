@@ -16,10 +16,13 @@
 //      gimbal: {mode: fixed | stabilized, pitch_deg: -90, roll_deg: 0, yaw_deg: 0 (relative to the heading)},
 //      depth: none | float32 | uint16_mm, near_m: 0.05, far_m: 300,
 //      noise_std: 0 (grey levels of Gaussian pixel noise, per channel),
-//      shm: true, udp: 127.0.0.1:5700, video: 127.0.0.1:5600, video_bitrate_kbps: 2000}
+//      distortion: [k1, k2, p1, p2] (default none),
+//      shm: true, udp: 127.0.0.1:5700, video: 127.0.0.1:5600, video_bitrate_kbps: 2000,
+//      capture_dir: captures (MAVLink image capture: JPEG files), jpeg_quality: 90}
 //
 // Thread safety: plain values and pure functions.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -44,6 +47,8 @@ struct CameraConfig {
   DepthFormat depth = DepthFormat::kNone;
   double near_m = 0.05, far_m = 300.0;
   double noise_std = 0.0;  // sensor noise, grey levels (1 sigma) per channel; 0: none
+  std::array<double, 4> distortion{};  // k1 k2 p1 p2; all 0: an ideal pinhole
+  bool distorted() const { return distortion != std::array<double, 4>{}; }
   // delivery (runtime/camera_service.h): the shared-memory ring
   // /hilsim-VEHICLE-NAME (and -depth), and/or chunked UDP frames to host:port
   bool shm = true;
@@ -51,6 +56,9 @@ struct CameraConfig {
   // RTP/H.264 video for ground stations (runtime/video_stream.h): host:port, empty = none
   std::string video;
   int video_bitrate_kbps = 2000;
+  // images taken on MAV_CMD_IMAGE_START_CAPTURE (runtime/image_capture.h)
+  std::string capture_dir = "captures";
+  int jpeg_quality = 90;
 };
 
 // vertical field of view -> focal length in pixels (square pixels, centred)
@@ -74,7 +82,9 @@ void add_pixel_noise(std::uint8_t* data, std::size_t n, double std_grey, std::ui
 Mat3 camera_rotation_ned(const CameraConfig& c, const Quat& q_ned_body);
 Vec3 camera_position_ned(const CameraConfig& c, const Vec3& p_ned_m, const Quat& q_ned_body);
 
-// pixel of a NED point, nullopt when behind the camera
+// the lens model d above on normalized image coordinates (y / x, z / x)
+Eigen::Vector2d distort_normalized(const CameraConfig& c, const Eigen::Vector2d& ab);
+// pixel of a NED point (through the lens model), nullopt when behind the camera
 std::optional<Eigen::Vector2d> project(const CameraConfig& c, const Vec3& cam_p_ned, const Mat3& R_ned_cam,
                                        const Vec3& point_ned);
 

@@ -10,8 +10,12 @@
 #include <cstring>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 #include "io_free_clock.h"
+#include "math/random.h"
 #include "math/rotation.h"
+#include "render/lens.h"
 #include "render/lighting.h"
 
 namespace hilsim::render {
@@ -71,9 +75,74 @@ struct SceneRenderer::Impl {
   std::vector<float> raw_depth;
   std::vector<std::uint8_t> rgb_up;  // bottom-up as MuJoCo reads it
   std::uint64_t frames = 0;
+  // distorted cameras: the pinhole image and its remap, per (vehicle, camera)
+  struct Lens {
+    std::size_t vehicle = 0;
+    std::uint16_t camera = 0;
+    CameraConfig made_for;
+    LensRemap remap;
+  };
+  std::vector<Lens> lenses;
+  std::vector<std::uint8_t> pinhole_rgb;
+  std::vector<float> pinhole_depth;
+
+  const LensRemap& lens(const CameraConfig& c, std::size_t vehicle, std::uint16_t camera_index) {
+    const auto same = [&](const CameraConfig& a) {
+      return a.width == c.width && a.height == c.height && a.fx == c.fx && a.fy == c.fy && a.cx == c.cx &&
+             a.cy == c.cy && a.distortion == c.distortion;
+    };
+    for (Lens& l : lenses)
+      if (l.vehicle == vehicle && l.camera == camera_index) {
+        if (!same(l.made_for)) l.made_for = c, l.remap = make_lens_remap(c);
+        return l.remap;
+      }
+    lenses.push_back(Lens{vehicle, camera_index, c, make_lens_remap(c)});
+    return lenses.back().remap;
+  }
 
   explicit Impl(const world::World& w) : world(w) {}
+  // the scene as posed, from a pinhole camera at pos looking along fwd (ENU):
+  // rgb top row first, depth (when given) in metres along the optical axis
+  void draw(const CameraConfig& c, const Vec3& pos, const Vec3& fwd, const Vec3& up, std::vector<std::uint8_t>& rgb,
+            std::vector<float>* depth_m);
 };
+
+void SceneRenderer::Impl::draw(const CameraConfig& c, const Vec3& pos, const Vec3& fwd, const Vec3& up,
+                               std::vector<std::uint8_t>& rgb, std::vector<float>* depth_m) {
+  const double n = c.near_m, f = c.far_m;
+  for (int e = 0; e < 2; ++e) {
+    mjvGLCamera& g = scene.camera[e];
+    for (int k = 0; k < 3; ++k) {
+      g.pos[k] = static_cast<float>(pos[k]);
+      g.forward[k] = static_cast<float>(fwd[k]);
+      g.up[k] = static_cast<float>(up[k]);
+    }
+    g.frustum_near = static_cast<float>(n);
+    g.frustum_far = static_cast<float>(f);
+    g.frustum_top = static_cast<float>(n * c.cy / c.fy);
+    g.frustum_bottom = static_cast<float>(-n * (c.height - c.cy) / c.fy);
+    g.frustum_center = static_cast<float>(n * (0.5 * c.width - c.cx) / c.fx);
+  }
+  const mjrRect viewport = {0, 0, c.width, c.height};
+  mjr_render(viewport, &scene, &context);
+  const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
+  rgb_up.resize(px * 3);
+  raw_depth.resize(depth_m ? px : 0);
+  mjr_readPixels(rgb_up.data(), depth_m ? raw_depth.data() : nullptr, viewport, &context);
+  const std::size_t row = static_cast<std::size_t>(c.width) * 3;
+  for (int y = 0; y < c.height; ++y)
+    std::memcpy(rgb.data() + static_cast<std::size_t>(y) * row,
+                rgb_up.data() + static_cast<std::size_t>(c.height - 1 - y) * row, row);
+  if (!depth_m) return;
+  // window depth z -> metres along the optical axis: n / (1 - z (1 - n / f))
+  const std::size_t w = static_cast<std::size_t>(c.width);
+  for (int y = 0; y < c.height; ++y)
+    for (std::size_t xx = 0; xx < w; ++xx) {
+      const float z = raw_depth[static_cast<std::size_t>(c.height - 1 - y) * w + xx];
+      (*depth_m)[static_cast<std::size_t>(y) * w + xx] =
+          z >= 1.0f ? std::numeric_limits<float>::infinity() : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
+    }
+}
 
 namespace {
 
@@ -104,6 +173,38 @@ void apply_lighting(mjModel* m, const Lighting& l) {
   }
 }
 
+// the scenario's per-run looks (world/world_config.h RandomizeSpec) on the
+// renderer's own copy of the model: the physics never sees them
+void apply_randomization(mjModel* m, const world::RandomizeSpec& r) {
+  if (!r.any()) return;
+  Rng rng(r.seed * 0x9E3779B97F4A7C15ull + 0x1234567);
+  const auto listed = [&](const char* name) {
+    if (!name) return false;
+    for (const std::string& g : r.geoms) {
+      if (!g.empty() && g.back() == '*' ? std::strncmp(name, g.data(), g.size() - 1) == 0 : g == name) return true;
+    }
+    return false;
+  };
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (!listed(mj_id2name(m, mjOBJ_GEOM, g))) continue;
+    // draws in geom order whatever is asked, so one option does not reshuffle the other's
+    const double pick = rng.uniform();
+    double factor[3];
+    for (double& f : factor) f = rng.uniform(1.0 - r.colour, 1.0 + r.colour);
+    if (r.materials && m->nmat > 0) m->geom_matid[g] = std::min(m->nmat - 1, static_cast<int>(pick * m->nmat));
+    if (r.colour > 0) {
+      // a geom's own rgba wins over its material's when it is not MuJoCo's default (0.5 0.5 0.5 1)
+      float* rgba = m->geom_rgba + 4 * g;
+      const bool is_default = rgba[0] == 0.5f && rgba[1] == 0.5f && rgba[2] == 0.5f && rgba[3] == 1.0f;
+      const int mat = m->geom_matid[g];
+      const float* base = is_default && mat >= 0 ? m->mat_rgba + 4 * mat : rgba;
+      float out[4] = {base[0], base[1], base[2], base[3]};
+      for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(std::clamp(out[k] * factor[k], 0.0, 1.0));
+      std::copy(out, out + 4, rgba);
+    }
+  }
+}
+
 }  // namespace
 
 SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_height)
@@ -117,6 +218,7 @@ SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_h
   s.model->vis.quality.offsamples = 0;
   const std::optional<Lighting> light = lighting_preset(world.config().lighting);
   if (light) apply_lighting(s.model, *light);
+  apply_randomization(s.model, world.config().randomize);
   s.data = mj_makeData(s.model);
   mj_forward(s.model, s.data);
   mjv_defaultScene(&s.scene);
@@ -192,47 +294,34 @@ void SceneRenderer::render(const CameraConfig& c, std::uint16_t camera_index, st
   const Vec3 pos = world::enu_from_ned(cam_p);
   const Vec3 fwd = world::enu_from_ned(R * Vec3::UnitX());
   const Vec3 up = world::enu_from_ned(R * Vec3(0, 0, -1));
-  const double n = c.near_m, f = c.far_m;
-  for (int e = 0; e < 2; ++e) {
-    mjvGLCamera& g = s.scene.camera[e];
-    for (int k = 0; k < 3; ++k) {
-      g.pos[k] = static_cast<float>(pos[k]);
-      g.forward[k] = static_cast<float>(fwd[k]);
-      g.up[k] = static_cast<float>(up[k]);
-    }
-    g.frustum_near = static_cast<float>(n);
-    g.frustum_far = static_cast<float>(f);
-    g.frustum_top = static_cast<float>(n * c.cy / c.fy);
-    g.frustum_bottom = static_cast<float>(-n * (c.height - c.cy) / c.fy);
-    g.frustum_center = static_cast<float>(n * (0.5 * c.width - c.cx) / c.fx);
-  }
-  const mjrRect viewport = {0, 0, c.width, c.height};
-  mjr_render(viewport, &s.scene, &s.context);
-
-  const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
-  s.rgb_up.resize(px * 3);
+  // a distorted lens: draw the pinhole camera that sees all its rays, then remap
+  const LensRemap* lens = c.distorted() ? &s.lens(c, vehicle, camera_index) : nullptr;
+  const CameraConfig& drawn = lens ? lens->pinhole : c;
   const bool depth = c.depth != DepthFormat::kNone;
-  s.raw_depth.resize(depth ? px : 0);
-  mjr_readPixels(s.rgb_up.data(), depth ? s.raw_depth.data() : nullptr, viewport, &s.context);
+  const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
   out.rgb.resize(px * 3);
-  const std::size_t row = static_cast<std::size_t>(c.width) * 3;
-  for (int y = 0; y < c.height; ++y)
-    std::memcpy(out.rgb.data() + static_cast<std::size_t>(y) * row,
-                s.rgb_up.data() + static_cast<std::size_t>(c.height - 1 - y) * row, row);
+  out.depth_m.resize(depth ? px : 0);
+  std::vector<std::uint8_t>& rgb = lens ? s.pinhole_rgb : out.rgb;
+  std::vector<float>& depth_m = lens ? s.pinhole_depth : out.depth_m;
+  rgb.resize(px * 3);
+  depth_m.resize(depth ? px : 0);
+  s.draw(drawn, pos, fwd, up, rgb, depth ? &depth_m : nullptr);
+  if (lens) {
+    const cv::Mat map_x(c.height, c.width, CV_32F, const_cast<float*>(lens->map_x.data()));
+    const cv::Mat map_y(c.height, c.width, CV_32F, const_cast<float*>(lens->map_y.data()));
+    cv::Mat dst(c.height, c.width, CV_8UC3, out.rgb.data());
+    cv::remap(cv::Mat(c.height, c.width, CV_8UC3, rgb.data()), dst, map_x, map_y, cv::INTER_LINEAR,
+              cv::BORDER_REPLICATE);
+    if (depth) {
+      // along the optical axis either way (the same rotation): no blending across edges
+      cv::Mat dst_depth(c.height, c.width, CV_32F, out.depth_m.data());
+      cv::remap(cv::Mat(c.height, c.width, CV_32F, depth_m.data()), dst_depth, map_x, map_y, cv::INTER_NEAREST,
+                cv::BORDER_REPLICATE);
+    }
+  }
   // sensor noise, seeded by the camera and the frame's sim time: the same state gives the same frame
   add_pixel_noise(out.rgb.data(), out.rgb.size(), c.noise_std,
                   static_cast<std::uint64_t>(t_ns) * 1000003u + camera_index * 7919u + vehicle);
-  out.depth_m.resize(depth ? px : 0);
-  if (depth) {
-    // window depth z -> metres along the optical axis: n / (1 - z (1 - n / f))
-    for (int y = 0; y < c.height; ++y)
-      for (int xx = 0; xx < c.width; ++xx) {
-        const float z = s.raw_depth[static_cast<std::size_t>(c.height - 1 - y) * static_cast<std::size_t>(c.width) +
-                                    static_cast<std::size_t>(xx)];
-        out.depth_m[static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) + static_cast<std::size_t>(xx)] =
-            z >= 1.0f ? std::numeric_limits<float>::infinity() : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
-      }
-  }
   out.frame_id = ++s.frames;
   out.sim_time_ns = t_ns;
   out.camera = camera_index;
@@ -247,6 +336,7 @@ void SceneRenderer::render(const CameraConfig& c, std::uint16_t camera_index, st
   out.fy = c.fy;
   out.cx = c.cx;
   out.cy = c.cy;
+  out.distortion = c.distortion;
   out.render_ns = render_clock_ns() - t0;
 }
 

@@ -15,6 +15,7 @@
 // Thread safety: a GlContext is current on the thread that made it
 // current; a SceneRenderer must be built and used on that thread.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -47,6 +48,7 @@ struct Frame {
   Quat camera_q_ned_cam = Quat::Identity();
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::array<double, 4> distortion{};  // the camera's lens, k1 k2 p1 p2 (the image is distorted with it)
   std::vector<std::uint8_t> rgb;  // width * height * 3, top row first
   std::vector<float> depth_m;  // width * height along the optical axis (when the camera has depth); far: +inf
   TimeNs render_ns = 0;  // wall time the render took

@@ -1,10 +1,12 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HILSIM_GST REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0)
+# geotagged JPEG images (EXIF GPS tags)
+pkg_check_modules(HILSIM_EXIV2 REQUIRED IMPORTED_TARGET exiv2)
 hilsim_library(runtime
   SOURCES scenario.cpp ardupilot_json.cpp hil_messages.cpp timing_log.cpp realtime.cpp lockstep_clock.cpp autopilot_link.cpp px4_hil_link.cpp ardupilot_link.cpp vehicle_session.cpp
-          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp camera_service.cpp video_stream.cpp camera_mavlink.cpp telemetry_board.cpp
+          shard.cpp ground_station.cpp core.cpp px4_launcher.cpp run_command.cpp world_messages.cpp world_server.cpp remote_world.cpp world_command.cpp camera_service.cpp video_stream.cpp camera_mavlink.cpp image_capture.cpp telemetry_board.cpp
   DEPS hilsim::sim hilsim::world hilsim::render hilsim::camera_client hilsim::router hilsim::common Threads::Threads
-  PRIVATE_DEPS PkgConfig::HILSIM_GST)
+  PRIVATE_DEPS PkgConfig::HILSIM_GST PkgConfig::HILSIM_EXIV2 hilsim_opencv ${HILSIM_OPENCV_IMGCODECS})
 hilsim_tests(runtime
   SOURCES test/scenario_test.cpp test/ardupilot_json_test.cpp test/hil_messages_test.cpp test/timing_log_test.cpp
           test/core_test.cpp test/px4_double.cpp test/hitl_test.cpp test/ardupilot_test.cpp test/gcs_test.cpp

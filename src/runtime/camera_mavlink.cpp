@@ -31,13 +31,161 @@ bool yaw_in_earth_frame(std::uint32_t flags) {
 
 }  // namespace
 
-CameraMavlink::CameraMavlink(std::uint8_t sysid, std::vector<render::CameraConfig> cameras)
+CameraMavlink::CameraMavlink(std::uint8_t sysid, std::vector<render::CameraConfig> cameras, StorageProbe storage)
     : sysid_(sysid),
       cameras_(std::move(cameras)),
       seq_(cameras_.size(), 0),
       gimbal_now_(cameras_.size(), Vec3::Constant(std::nan(""))),
       gimbal_target_(cameras_.size(), Vec3::Constant(std::nan(""))),
-      control_(cameras_.size()) {}
+      control_(cameras_.size()),
+      capture_(cameras_.size()),
+      storage_(std::move(storage)) {}
+
+std::int32_t CameraMavlink::take_capture(std::size_t i, TimeNs t_ns) {
+  Capture& k = capture_[i];
+  if (k.remaining == 0 || t_ns < k.next_ns) return -1;
+  if (k.remaining > 0) --k.remaining;
+  k.next_ns = t_ns + static_cast<TimeNs>(k.interval_s * 1e9);
+  return k.count++;
+}
+
+mavlink::Frame CameraMavlink::captured_message(std::size_t i, const CapturedImage& im) {
+  mavlink::CameraImageCaptured m;
+  m.time_boot_ms = static_cast<std::uint32_t>(im.sim_time_ns / kNsPerMs);
+  m.time_utc = static_cast<std::uint64_t>(im.utc_us);
+  m.camera_id = 0;  // deprecated: the component says which camera
+  m.lat = static_cast<std::int32_t>(std::lround(im.where.lat_deg * 1e7));
+  m.lon = static_cast<std::int32_t>(std::lround(im.where.lon_deg * 1e7));
+  m.alt = static_cast<std::int32_t>(std::lround(im.where.alt_m * 1000.0));
+  m.relative_alt = static_cast<std::int32_t>(std::lround(im.rel_alt_m * 1000.0));
+  m.q = {static_cast<float>(im.q_ned_cam.w()), static_cast<float>(im.q_ned_cam.x()),
+         static_cast<float>(im.q_ned_cam.y()), static_cast<float>(im.q_ned_cam.z())};
+  m.image_index = im.index;
+  m.capture_result = im.ok ? 1 : 0;
+  std::memcpy(m.file_url.data(), im.url.data(), std::min(m.file_url.size(), im.url.size()));
+  m.file_url.back() = 0;
+  return mavlink::pack(m, sysid_, static_cast<std::uint8_t>(kFirstComponent + i), seq_[i]++);
+}
+
+int CameraMavlink::answer_capture(const mavlink::CommandLong& c, const mavlink::Frame& f, TimeNs t_ns, std::size_t i,
+                                  mavlink::Frame* replies) {
+  const std::uint8_t comp = static_cast<std::uint8_t>(kFirstComponent + i);
+  Capture& k = capture_[i];
+  const render::CameraConfig& cam = cameras_[i];
+  auto acked = [&](std::uint8_t result) {
+    mavlink::CommandAck ack;
+    ack.command = c.command;
+    ack.result = result;
+    ack.target_system = f.sysid;
+    ack.target_component = f.compid;
+    replies[0] = mavlink::pack(ack, sysid_, comp, seq_[i]++);
+    return 1;
+  };
+  // param1 of the capture commands: 0 all sensors, or this camera's one sensor (1) or component id
+  auto this_camera = [&](float id) {
+    const long n = std::isfinite(id) ? std::lround(id) : 0;
+    return n == 0 || n == 1 || n == comp;
+  };
+  const std::uint32_t t_ms = static_cast<std::uint32_t>(t_ns / kNsPerMs);
+  switch (c.command) {
+    case mavlink::MAV_CMD_IMAGE_START_CAPTURE: {
+      if (!this_camera(c.param1)) return acked(kDenied);
+      const double interval = std::isfinite(c.param2) ? c.param2 : 0.0;
+      const long total = std::isfinite(c.param3) ? std::lround(c.param3) : -1;
+      if (interval < 0 || total < 0) return acked(kDenied);
+      if (total == 1) {
+        // a retransmitted single capture (same sequence number) is not taken twice
+        const long sequence = std::isfinite(c.param4) ? std::lround(c.param4) : 0;
+        if (sequence > 0 && sequence == k.last_sequence) return acked(kAccepted);
+        k.last_sequence = static_cast<std::int32_t>(sequence);
+      }
+      k.remaining = total == 0 ? -1 : static_cast<std::int32_t>(std::min(total, 100000L));
+      k.interval_s = interval;
+      k.next_ns = std::max(t_ns, now_ns_);
+      return acked(kAccepted);
+    }
+    case mavlink::MAV_CMD_IMAGE_STOP_CAPTURE:
+      if (!this_camera(c.param1)) return acked(kDenied);
+      k.remaining = 0;
+      return acked(kAccepted);
+    case mavlink::MAV_CMD_SET_CAMERA_MODE: {
+      const long mode = std::isfinite(c.param2) ? std::lround(c.param2) : -1;
+      if (mode != mavlink::CAMERA_MODE_IMAGE && mode != mavlink::CAMERA_MODE_VIDEO) return acked(kDenied);
+      k.mode = static_cast<std::uint8_t>(mode);
+      return acked(kAccepted);
+    }
+    case mavlink::MAV_CMD_VIDEO_START_STREAMING:
+    case mavlink::MAV_CMD_VIDEO_STOP_STREAMING:
+      if (cam.video.empty()) return acked(kUnsupported);
+      k.streaming = c.command == mavlink::MAV_CMD_VIDEO_START_STREAMING;
+      return acked(kAccepted);
+    default:
+      break;
+  }
+  std::uint32_t wanted = 0;
+  if (c.command == kRequestMessage) wanted = static_cast<std::uint32_t>(std::lround(c.param1));
+  if (c.command == mavlink::MAV_CMD_REQUEST_CAMERA_SETTINGS) wanted = mavlink::CameraSettings::kId;
+  if (c.command == mavlink::MAV_CMD_REQUEST_STORAGE_INFORMATION) wanted = mavlink::StorageInformation::kId;
+  if (c.command == mavlink::MAV_CMD_REQUEST_CAMERA_CAPTURE_STATUS) wanted = mavlink::CameraCaptureStatus::kId;
+  const Storage space = storage_ ? storage_(cam.capture_dir) : Storage{};
+  if (wanted == mavlink::CameraSettings::kId) {
+    acked(kAccepted);
+    mavlink::CameraSettings m;
+    m.time_boot_ms = t_ms;
+    m.mode_id = k.mode;
+    m.zoomLevel = NAN;
+    m.focusLevel = NAN;
+    replies[1] = mavlink::pack(m, sysid_, comp, seq_[i]++);
+    return 2;
+  }
+  if (wanted == mavlink::StorageInformation::kId) {
+    const long id = c.command == kRequestMessage && std::isfinite(c.param2) ? std::lround(c.param2) : 0;
+    if (id != 0 && id != 1) return acked(kDenied);  // one storage: the capture directory
+    acked(kAccepted);
+    mavlink::StorageInformation m;
+    m.time_boot_ms = t_ms;
+    m.storage_id = 1;
+    m.storage_count = 1;
+    m.status = std::isfinite(space.total_mib) ? mavlink::STORAGE_STATUS_READY : mavlink::STORAGE_STATUS_NOT_SUPPORTED;
+    m.total_capacity = static_cast<float>(space.total_mib);
+    m.used_capacity = static_cast<float>(space.used_mib);
+    m.available_capacity = static_cast<float>(space.free_mib);
+    m.read_speed = m.write_speed = NAN;
+    m.type = mavlink::STORAGE_TYPE_OTHER;
+    copy_text(m.name, cam.capture_dir);
+    m.storage_usage = mavlink::STORAGE_USAGE_FLAG_SET | mavlink::STORAGE_USAGE_FLAG_PHOTO;
+    replies[1] = mavlink::pack(m, sysid_, comp, seq_[i]++);
+    return 2;
+  }
+  if (wanted == mavlink::CameraCaptureStatus::kId) {
+    acked(kAccepted);
+    mavlink::CameraCaptureStatus m;
+    m.time_boot_ms = t_ms;
+    // 0 idle, 1 a capture under way, 3 interval capture under way
+    m.image_status = k.remaining == 0 ? 0 : (k.interval_s > 0 && k.remaining != 1 ? 3 : 1);
+    m.video_status = 0;
+    m.image_interval = static_cast<float>(k.interval_s);
+    m.recording_time_ms = 0;
+    m.available_capacity = static_cast<float>(space.free_mib);
+    m.image_count = k.count;
+    replies[1] = mavlink::pack(m, sysid_, comp, seq_[i]++);
+    return 2;
+  }
+  if (wanted == mavlink::CameraImageCaptured::kId) {
+    // param2 the first index (-1: all), param3 0 just it, -1 all after it, else the last index
+    const long first = std::isfinite(c.param2) ? std::lround(c.param2) : -1;
+    const long range = std::isfinite(c.param3) ? std::lround(c.param3) : 0;
+    resend_.camera = static_cast<int>(i);
+    resend_.first = first < 0 ? 0 : static_cast<std::int32_t>(first);
+    resend_.last = first < 0 || range == -1 ? INT32_MAX : range == 0 ? resend_.first : static_cast<std::int32_t>(range);
+    const bool any = std::any_of(k.taken.begin(), k.taken.end(), [&](const CapturedImage& im) {
+      return im.index >= resend_.first && im.index <= resend_.last;
+    });
+    if (!any) resend_.camera = -1;
+    return acked(any ? kAccepted : kDenied);
+  }
+  return -1;
+}
 
 Vec3 CameraMavlink::neutral_deg(std::size_t i) const {
   const render::CameraConfig& c = cameras_[i];
@@ -230,6 +378,7 @@ int CameraMavlink::answer_command(const mavlink::Frame& f, TimeNs t_ns, int* cam
     assign(c.param3, c.param4, k.secondary_sysid, k.secondary_compid);
     return acked(kAccepted);
   }
+  if (const int n = answer_capture(c, f, t_ns, i, replies); n >= 0) return n;
   std::uint32_t wanted = 0;
   if (c.command == kRequestMessage) wanted = static_cast<std::uint32_t>(std::lround(c.param1));
   if (c.command == kRequestCameraInformation) wanted = kCameraInformation;
@@ -271,14 +420,16 @@ int CameraMavlink::answer_command(const mavlink::Frame& f, TimeNs t_ns, int* cam
     m.focal_length = static_cast<float>(focal_mm);
     m.resolution_h = static_cast<std::uint16_t>(cam.width);
     m.resolution_v = static_cast<std::uint16_t>(cam.height);
-    m.flags = cam.video.empty() ? 0u : 256u;  // CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM
+    m.flags = mavlink::CAMERA_CAP_FLAGS_CAPTURE_IMAGE | mavlink::CAMERA_CAP_FLAGS_HAS_MODES |
+              mavlink::CAMERA_CAP_FLAGS_CAN_CAPTURE_IMAGE_IN_VIDEO_MODE |
+              (cam.video.empty() ? 0u : std::uint32_t{mavlink::CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM});
     replies[1] = mavlink::pack(m, sysid_, comp, seq_[i]++);
   } else {
     mavlink::VideoStreamInformation m;
     m.stream_id = 1;
     m.count = 1;
     m.type = 1;  // VIDEO_STREAM_TYPE_RTPUDP
-    m.flags = 1;  // VIDEO_STREAM_STATUS_FLAGS_RUNNING
+    m.flags = capture_[i].streaming ? 1 : 0;  // VIDEO_STREAM_STATUS_FLAGS_RUNNING
     m.framerate = static_cast<float>(cam.rate_hz);
     m.resolution_h = static_cast<std::uint16_t>(cam.width);
     m.resolution_v = static_cast<std::uint16_t>(cam.height);

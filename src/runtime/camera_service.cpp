@@ -1,7 +1,10 @@
 #include "runtime/camera_service.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -10,6 +13,7 @@
 #include "camera_client/udp_frames.h"
 #include "io/clock.h"
 #include "render/renderer.h"
+#include "runtime/image_capture.h"
 #include "runtime/realtime.h"
 #include "runtime/video_stream.h"
 
@@ -29,15 +33,22 @@ std::string CameraService::shm_name(const std::string& vehicle, const std::strin
 }
 
 CameraService::CameraService(const world::World& world, std::vector<std::vector<render::CameraConfig>> cameras,
-                             std::vector<std::string> vehicle_names, double sim_rate_hz)
-    : world_(world), cameras_(std::move(cameras)), names_(std::move(vehicle_names)), sim_rate_hz_(sim_rate_hz) {
+                             std::vector<std::string> vehicle_names, double sim_rate_hz, std::size_t timing_rows)
+    : world_(world),
+      cameras_(std::move(cameras)),
+      names_(std::move(vehicle_names)),
+      sim_rate_hz_(sim_rate_hz),
+      timing_rows_(timing_rows) {
   const std::size_t n = cameras_.size();
   requested_ = std::make_unique<std::atomic<std::uint64_t>[]>(n);
   done_ = std::make_unique<std::atomic<std::uint64_t>[]>(n);
   for (std::size_t v = 0; v < n; ++v) {
     queues_.push_back(std::make_unique<SpscQueue<Request>>(8));
+    captured_.push_back(std::make_unique<SpscQueue<CapturedImage>>(64));
     sinks_.emplace_back();
     stats_.emplace_back();
+    timing_.emplace_back(cameras_[v].size(), std::vector<FrameTiming>(timing_rows_));
+    timing_next_.emplace_back(cameras_[v].size(), 0);
     for (const render::CameraConfig& c : cameras_[v]) {
       auto s = std::make_unique<Sink>();
       const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
@@ -83,7 +94,7 @@ const CameraStats& CameraService::stats(std::size_t vehicle, std::size_t camera)
 }
 
 void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, const sim::RigidBodyState& x, bool wait,
-                            const Vec3* gimbal_rpy_deg) {
+                            const CameraControl* control) {
   std::uint64_t queued = 0;
   for (std::size_t c = 0; c < cameras_[v].size(); ++c) {
     if (!render::camera_due(cameras_[v][c].rate_hz, sim_rate_hz_, step)) continue;
@@ -92,8 +103,15 @@ void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, cons
     r.t_ns = t_ns;
     r.queued_ns = io::monotonic_now_ns();
     r.x = x;
-    r.gimbal = gimbal_rpy_deg && std::isfinite(gimbal_rpy_deg[c].x());
-    if (r.gimbal) r.gimbal_rpy_deg = gimbal_rpy_deg[c];
+    if (control) {
+      const CameraControl& k = control[c];
+      r.gimbal = std::isfinite(k.gimbal_rpy_deg.x());
+      if (r.gimbal) r.gimbal_rpy_deg = k.gimbal_rpy_deg;
+      r.video = k.video;
+      r.capture_index = k.capture_index;
+      r.capture_where = k.capture_where;
+      r.capture_rel_alt_m = k.capture_rel_alt_m;
+    }
     if (!queues_[v]->push(r)) {
       ++stats_[v][c]->dropped;  // the renderer is behind: this tick's frame is not made
       continue;
@@ -107,6 +125,71 @@ void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, cons
   if (!wait) return;
   // synchronous camera: this vehicle's sim waits for its frames
   for (std::uint64_t d = done_[v].load(std::memory_order_acquire); d < target; d = done_[v].load()) done_[v].wait(d);
+}
+
+void CameraService::write_timing_csv(const std::string& dir) {
+  // the render thread finishes what is queued; its writes are seen after the acquire
+  for (std::size_t v = 0; v < cameras_.size(); ++v)
+    for (std::uint64_t d = done_[v].load(std::memory_order_acquire); d < requested_[v].load(); d = done_[v].load())
+      done_[v].wait(d);
+  for (std::size_t v = 0; v < cameras_.size(); ++v)
+    for (std::size_t c = 0; c < cameras_[v].size(); ++c) {
+      const std::string path = dir + "/camera_" + names_[v] + "_" + cameras_[v][c].name + ".csv";
+      std::FILE* out = std::fopen(path.c_str(), "w");
+      if (!out) throw std::runtime_error("timing log: cannot write " + path + ": " + std::strerror(errno));
+      std::fprintf(out,
+                   "frame_id,sim_time_us,width,height,t_step_ns,t_render_start_ns,t_render_end_ns,t_published_ns\n");
+      const std::uint64_t n = timing_next_[v][c];
+      const std::uint64_t first = n > timing_rows_ ? n - timing_rows_ : 0;
+      for (std::uint64_t k = first; k < n; ++k) {
+        const FrameTiming& t = timing_[v][c][k % timing_rows_];
+        std::fprintf(out, "%llu,%lld,%d,%d,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(t.frame_id),
+                     static_cast<long long>(t.sim_time_ns / 1000), cameras_[v][c].width, cameras_[v][c].height,
+                     static_cast<long long>(t.step_ns), static_cast<long long>(t.render_start_ns),
+                     static_cast<long long>(t.render_end_ns), static_cast<long long>(t.published_ns));
+      }
+      if (std::fclose(out) != 0) throw std::runtime_error("timing log: cannot write " + path);
+    }
+}
+
+void CameraService::capture(std::size_t v, const Request& r, const render::Frame& f, const render::CameraConfig& c) {
+  CapturedImage out;
+  out.camera = r.camera;
+  out.index = r.capture_index;
+  out.sim_time_ns = f.sim_time_ns;
+  out.utc_us = camera::wall_clock_ns() / 1000;
+  out.where = r.capture_where;
+  out.rel_alt_m = r.capture_rel_alt_m;
+  out.q_ned_cam = f.camera_q_ned_cam;
+  CameraStats& st = *stats_[v][r.camera];
+  std::error_code ec;
+  const std::string path =
+      std::filesystem::absolute(capture_path(c.capture_dir, names_[v], c.name, r.capture_index), ec).string();
+  // the heading the image looks at: the optical axis, or the image's top when looking straight down
+  const Mat3 R = f.camera_q_ned_cam.toRotationMatrix();
+  const Vec3 look = std::abs(R(2, 0)) < 0.99 ? Vec3(R.col(0)) : Vec3(-R.col(2));
+  Geotag tag;
+  tag.lat_deg = r.capture_where.lat_deg;
+  tag.lon_deg = r.capture_where.lon_deg;
+  tag.alt_amsl_m = r.capture_where.alt_m;
+  tag.heading_deg = std::atan2(look.y(), look.x()) * 180.0 / M_PI;
+  tag.sim_time_ns = f.sim_time_ns;
+  tag.utc_us = out.utc_us;
+  char description[160];
+  std::snprintf(description, sizeof description, "%s/%s image %d at sim time %.6f s", names_[v].c_str(), c.name.c_str(),
+                r.capture_index, static_cast<double>(f.sim_time_ns) * 1e-9);
+  try {
+    write_geotagged_jpeg(path, f.rgb.data(), f.width, f.height, c.jpeg_quality, c.name, description, tag);
+    out.ok = true;
+    ++st.images;
+    const std::string url = "file://" + path;
+    std::memcpy(out.url.data(), url.data(), std::min(url.size(), out.url.size() - 1));
+  } catch (const CaptureError& e) {
+    ++st.image_failures;
+    std::fprintf(stderr, "hilsim: %s\n", e.what());
+  }
+  // the vehicle's thread reads these at its next step; 64 unread means it is gone
+  if (!captured_[v]->push(out)) ++st.image_failures;
 }
 
 void CameraService::run(std::atomic<int>* ready, std::string* error) {
@@ -144,7 +227,9 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
           c.stabilized = true;
           c.gimbal_rpy_deg = r.gimbal_rpy_deg;
         }
+        const TimeNs render_start_ns = io::monotonic_now_ns();
         renderer->render(c, r.camera, v, r.t_ns, r.x, s.frame);
+        const TimeNs render_end_ns = io::monotonic_now_ns();
         const render::Frame& f = s.frame;
         camera::FrameHeader h;
         h.format = camera::PixelFormat::kRgb8;
@@ -158,6 +243,7 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
         h.sim_time_ns = f.sim_time_ns;
         h.wall_time_ns = camera::wall_clock_ns();
         h.intrinsics = {f.fx, f.fy, f.cx, f.cy};
+        for (std::size_t k = 0; k < 4; ++k) h.distortion[k] = static_cast<float>(f.distortion[k]);
         h.vehicle_p_ned_m = {f.vehicle_p_ned_m.x(), f.vehicle_p_ned_m.y(), f.vehicle_p_ned_m.z()};
         h.vehicle_q = {f.vehicle_q_ned_body.w(), f.vehicle_q_ned_body.x(), f.vehicle_q_ned_body.y(),
                        f.vehicle_q_ned_body.z()};
@@ -166,7 +252,13 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
         h.name = c.name;
         if (s.shm) s.shm->write(h, f.rgb.data());
         if (s.udp) s.udp->send(h, f.rgb.data());
-        if (s.video) s.video->push(f.rgb.data(), f.sim_time_ns);
+        const TimeNs published_ns = io::monotonic_now_ns();
+        if (timing_rows_ > 0) {
+          timing_[v][r.camera][timing_next_[v][r.camera]++ % timing_rows_] =
+              FrameTiming{f.frame_id, f.sim_time_ns, r.queued_ns, render_start_ns, render_end_ns, published_ns};
+        }
+        if (s.video && r.video) s.video->push(f.rgb.data(), f.sim_time_ns);
+        if (r.capture_index >= 0) capture(v, r, f, c);
         if (s.shm_depth && !f.depth_m.empty()) {
           camera::FrameHeader d = h;
           if (c.depth == render::DepthFormat::kFloat32) {

@@ -150,7 +150,15 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
       names.push_back(vc.name);
     }
     try {
-      cameras_ = std::make_unique<CameraService>(*world_, cams, names, scenario_.sim_rate_hz);
+      // with a timing log, every frame's times (the run's length at the fastest camera's rate)
+      double fastest_hz = 0;
+      for (const auto& list : cams)
+        for (const auto& c : list) fastest_hz = std::max(fastest_hz, c.rate_hz);
+      const std::size_t rows = options_.timing_dir.empty()
+                                   ? 0
+                                   : static_cast<std::size_t>(std::min(
+                                         1.0e6, (so.duration_s > 0 ? so.duration_s : 600.0) * fastest_hz + 100.0));
+      cameras_ = std::make_unique<CameraService>(*world_, cams, names, scenario_.sim_rate_hz, rows);
     } catch (const std::exception& e) {
       throw ConfigError(scenario_.file + ": " + e.what());
     }
@@ -347,6 +355,7 @@ void FrameworkCore::stop() {
       s->truth_track().write_csv(options_.timing_dir + "/truth_" + s->name() + ".csv");
       if (scenario_.has_world) write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts());
     }
+    if (cameras_) cameras_->write_timing_csv(options_.timing_dir);
   }
 }
 
@@ -390,6 +399,10 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                      n > 0 ? static_cast<double>(cs.render_ns_total) / n / 1e6 : 0.0,
                      n > 0 ? static_cast<double>(cs.latency_ns_total) / n / 1e6 : 0.0,
                      static_cast<double>(cs.latency_ns_max) / 1e6);
+        if (cs.images > 0 || cs.image_failures > 0)
+          std::fprintf(out, "  %-12s %-8s %llu images in %s, %llu failed\n", "", cc.name.c_str(),
+                       static_cast<unsigned long long>(cs.images), cc.capture_dir.c_str(),
+                       static_cast<unsigned long long>(cs.image_failures));
       }
   }
   if (scenario_.has_world) {

@@ -5,6 +5,9 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+
+#include <sys/statvfs.h>
 
 #include "io/clock.h"
 #include "io/io_error.h"
@@ -613,15 +616,7 @@ void VehicleSession::step_vehicle() {
     exchange_world_ns_ += dt_world;
     if (camera_mavlink_ && config_.link.route_mavlink)
       camera_mavlink_->tick(vehicle_->time_ns(), [&](const mavlink::Frame& hb) { post_to_router(hb); });
-    if (cameras_ && cameras_->any(camera_index_)) {
-      const Vec3* gimbals = nullptr;
-      if (camera_mavlink_) {
-        const double heading_deg = euler_from_quat(st.q_ned_body).yaw_rad * 180.0 / M_PI;
-        gimbals = camera_mavlink_->gimbal_step(vehicle_->time_ns(), 1.0 / vehicle_->sim_rate_hz(), heading_deg);
-      }
-      cameras_->on_step(camera_index_, vehicle_->step_index(), vehicle_->time_ns(), st,
-                        options_.sync == SyncMode::kLockstep, gimbals);
-    }
+    if (cameras_ && cameras_->any(camera_index_)) step_cameras(st);
     if (world_)
       pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
     return;
@@ -635,6 +630,55 @@ void VehicleSession::step_vehicle() {
   vehicle_->step(held_, external_);
   const sim::RigidBodyState& st = vehicle_->truth().state;
   pose_out_.write(PoseReport{vehicle_->time_ns(), st.p_ned_m, st.v_ned_m_s, st.q_ned_body, st.omega_body_rad_s});
+}
+
+void VehicleSession::attach_cameras(CameraService* service, std::size_t index) {
+  cameras_ = service;
+  camera_index_ = index;
+  // STORAGE_INFORMATION / CAMERA_CAPTURE_STATUS: the capture directory's file system
+  // (asked for by a ground station now and then, not at every step)
+  auto storage = [](const std::string& dir) {
+    CameraMavlink::Storage s;
+    struct statvfs fs {};
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::absolute(dir, ec);
+    while (!p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+    if (statvfs(p.c_str(), &fs) != 0) return s;
+    const double mib = static_cast<double>(fs.f_frsize) / (1024.0 * 1024.0);
+    s.total_mib = static_cast<double>(fs.f_blocks) * mib;
+    s.free_mib = static_cast<double>(fs.f_bavail) * mib;
+    s.used_mib = s.total_mib - static_cast<double>(fs.f_bfree) * mib;
+    return s;
+  };
+  camera_mavlink_ =
+      std::make_unique<CameraMavlink>(static_cast<std::uint8_t>(config_.sysid), service->cameras(index), storage);
+  camera_control_.assign(service->cameras(index).size(), CameraControl{});
+}
+
+void VehicleSession::step_cameras(const sim::RigidBodyState& st) {
+  const TimeNs t = vehicle_->time_ns();
+  const std::uint64_t step = vehicle_->step_index();
+  const std::vector<render::CameraConfig>& cams = cameras_->cameras(camera_index_);
+  const double heading_deg = euler_from_quat(st.q_ned_body).yaw_rad * 180.0 / M_PI;
+  const Vec3* gimbals = camera_mavlink_->gimbal_step(t, 1.0 / vehicle_->sim_rate_hz(), heading_deg);
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    CameraControl& k = camera_control_[i];
+    k.gimbal_rpy_deg = gimbals[i];
+    k.video = camera_mavlink_->video_streaming(i);
+    k.capture_index = cameras_->due(camera_index_, i, step) ? camera_mavlink_->take_capture(i, t) : -1;
+    if (k.capture_index >= 0) {
+      const Vec3 p = render::camera_position_ned(cams[i], st.p_ned_m, st.q_ned_body);
+      k.capture_where = vehicle_->environment().geodesy().geodetic_from_ned(p);
+      k.capture_rel_alt_m = -p.z();
+    }
+  }
+  cameras_->on_step(camera_index_, step, t, st, options_.sync == SyncMode::kLockstep, camera_control_.data());
+  // images written (at once in lockstep, a little later in real time): announced to the ground stations
+  CapturedImage image;
+  while (cameras_->pop_captured(camera_index_, image))
+    camera_mavlink_->captured(image, [&](const mavlink::Frame& m) {
+      if (config_.link.route_mavlink) post_to_router(m);
+    });
 }
 
 void VehicleSession::send_to_autopilot(const mavlink::Frame& f) {

@@ -111,6 +111,8 @@ class VehicleSession final : private AutopilotLinkListener {
   void commit_tick();
   // write what the router queued for the autopilot
   void drain_from_router();
+  // the cameras after a step: gimbals, captures, frames due (lockstep: rendered before it returns)
+  void step_cameras(const sim::RigidBodyState& st);
   void note_refused_clients();
   // lockstep under a speed cap: the wall time before which this session will
   // not exchange, whatever arrives (the cap holds the next exchange till then);
@@ -154,12 +156,7 @@ class VehicleSession final : private AutopilotLinkListener {
   void attach_remote_world(std::unique_ptr<RemoteWorldLink> link, const world::WorldSensorsConfig& sensors = {});
   const RemoteWorldLink* remote_world() const { return remote_.get(); }
   // cameras: after each step, due cameras get this step's state (lockstep waits for the frames)
-  void attach_cameras(CameraService* service, std::size_t index) {
-    cameras_ = service;
-    camera_index_ = index;
-    camera_mavlink_ =
-        std::make_unique<CameraMavlink>(static_cast<std::uint8_t>(config_.sysid), service->cameras(index));
-  }
+  void attach_cameras(CameraService* service, std::size_t index);
   const world::VehicleWorld* world_view() const { return coupling_ ? &coupling_->view() : nullptr; }
   // collision events for the log (read by the controlling thread)
   bool pop_collision_event(world::CollisionEvent& out) { return collision_events_.try_pop(out); }
@@ -255,6 +252,7 @@ class VehicleSession final : private AutopilotLinkListener {
   std::unique_ptr<RemoteWorldLink> remote_;
   CameraService* cameras_ = nullptr;
   std::unique_ptr<CameraMavlink> camera_mavlink_;
+  std::vector<CameraControl> camera_control_;  // per camera, refilled at each step
   std::size_t camera_index_ = 0;
   std::vector<int> rotor_of_geom_;  // the collision shape's rotor discs, when strikes break rotors
   TimeNs exchange_world_ns_ = 0;  // world time in the exchange being built

@@ -18,15 +18,22 @@ void init_gstreamer() {
 
 }  // namespace
 
+std::string VideoStream::encoder_description(int bitrate_kbps) {
+  return "videoconvert ! x264enc tune=zerolatency speed-preset=ultrafast key-int-max=15 bitrate=" +
+         std::to_string(bitrate_kbps);
+}
+
+std::string VideoStream::payloader_description() { return "rtph264pay config-interval=1 pt=96"; }
+
+void VideoStream::init() { init_gstreamer(); }
+
 VideoStream::VideoStream(const std::string& host, std::uint16_t port, int width, int height, double rate_hz,
                          int bitrate_kbps)
     : bytes_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) {
   init_gstreamer();
-  const std::string text =
-      "appsrc name=src is-live=true format=time max-buffers=2 leaky-type=downstream ! videoconvert ! "
-      "x264enc tune=zerolatency speed-preset=ultrafast key-int-max=15 bitrate=" +
-      std::to_string(bitrate_kbps) + " ! rtph264pay config-interval=1 pt=96 ! udpsink host=" + host +
-      " port=" + std::to_string(port) + " sync=false";
+  const std::string text = "appsrc name=src is-live=true format=time max-buffers=2 leaky-type=downstream ! " +
+                           encoder_description(bitrate_kbps) + " ! " + payloader_description() +
+                           " ! udpsink host=" + host + " port=" + std::to_string(port) + " sync=false";
   GError* err = nullptr;
   GstElement* p = gst_parse_launch(text.c_str(), &err);
   if (!p || err) {

@@ -26,6 +26,10 @@ class VideoStream {
   // one RGB frame (width * height * 3, top row first); false when GStreamer refused it
   bool push(const std::uint8_t* rgb, TimeNs sim_time_ns);
   std::uint64_t frames() const { return frames_; }
+  // the pipeline's parts, for benchmarks that time them: RGB -> H.264, H.264 -> RTP
+  static std::string encoder_description(int bitrate_kbps);
+  static std::string payloader_description();
+  static void init();  // gst_init once per process
 
  private:
   void* pipeline_ = nullptr;

@@ -148,8 +148,26 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
   WorldConfig c;
   if (!node.defined()) return c;
   if (!node.is_map()) node.fail("expected a map (file, objects, terrain, sounds, areas, vehicle_collisions)");
-  node.expect_keys({"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas", "lighting"});
+  node.expect_keys(
+      {"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas", "lighting", "randomize"});
   c.where = node.where();
+  if (node.has("randomize")) {
+    const ConfigNode r = node["randomize"];
+    if (!r.is_map()) r.fail("expected {seed, geoms: [names], colour: 0..1, materials: true|false}");
+    r.expect_keys({"seed", "geoms", "colour", "materials"});
+    c.randomize.seed = static_cast<std::uint64_t>(r.get_int("seed", 0, 0, (1LL << 62)));
+    const ConfigNode g = r["geoms"];
+    if (!g.defined() || !g.is_sequence() || g.size() == 0) r.fail("'geoms' must list the geoms to change by name");
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const std::string name = g[i].as<std::string>();
+      if (name.empty() || name.find('*') < name.size() - 1)
+        g[i].fail("expected a geom name, or a prefix ending in '*'");
+      c.randomize.geoms.push_back(name);
+    }
+    c.randomize.colour = r.get_double("colour", 0.0, 0.0, 1.0);
+    c.randomize.materials = r.get_bool("materials", false);
+    if (!c.randomize.any()) r.fail("nothing to change: give colour > 0 or materials: true");
+  }
   if (node.has("lighting")) {
     c.lighting = node.get_string("lighting", c.lighting);
     bool known = false;

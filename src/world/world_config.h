@@ -21,6 +21,7 @@
 // Thread safety: plain values; the reader is reentrant.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,19 @@ struct AreaSpec {
   Vec3 size_m = Vec3(1, 1, 1);  // box edges along N, E, D
 };
 
+// the cameras' view of named geoms changed per run, seeded (vision
+// robustness): `randomize: {seed: 7, geoms: [pad, "crate_*"], colour: 0.3,
+// materials: true}` — each listed geom (a trailing * matches a prefix) gets
+// its colour scaled per channel by a factor in [1 - colour, 1 + colour] and,
+// with materials, a material (texture) drawn from the world's own
+struct RandomizeSpec {
+  std::uint64_t seed = 0;
+  std::vector<std::string> geoms;
+  double colour = 0.0;
+  bool materials = false;
+  bool any() const { return !geoms.empty() && (colour > 0 || materials); }
+};
+
 struct WorldConfig {
   // a world served by hilsim-world ("host:port" of its control port); then
   // nothing else may be given: the world is the server's
@@ -97,6 +111,7 @@ struct WorldConfig {
   std::vector<SoundSpec> sounds;
   std::vector<AreaSpec> areas;
   std::string lighting = "as-is";  // a lighting preset for the cameras (render/lighting.h)
+  RandomizeSpec randomize;  // for the cameras (render/renderer.h)
   std::string where;  // file:line of the section
 };
 

@@ -161,7 +161,8 @@ def load_definitions(path):
                 mt = re.fullmatch(r"([a-z0-9_]+)(?:\[(\d+)\])?", ftype)
                 if not mt or mt.group(1) not in TYPE_SIZES:
                     raise DefinitionError("%s field %s: unknown type %r" % (where, fname, ftype))
-                if not re.fullmatch(r"[a-z_][a-z0-9_]*", fname):
+                # the specification's names: snake_case, a few camelCase (CAMERA_SETTINGS.zoomLevel)
+                if not re.fullmatch(r"[a-z_][A-Za-z0-9_]*", fname):
                     raise DefinitionError("%s: bad field name %r" % (where, fname))
                 if any(f.name == fname for f in fields):
                     raise DefinitionError("%s: duplicate field %s" % (where, fname))

@@ -74,6 +74,47 @@ class ReportTest(unittest.TestCase):
             self.assertEqual(r["L_impact_sim"], [4000.0])
             self.assertAlmostEqual(r["L_impact_wall"][0], 3944.6)
 
+    def test_camera_logs_give_l_image_t_image_and_the_trend_figure(self):
+        with tempfile.TemporaryDirectory() as d:
+            runs = []
+            for w, h, render_ms in ((320, 240, 16), (640, 480, 22)):
+                run = os.path.join(d, f"cam{w}")
+                os.makedirs(run)
+                rows = [[k, k * 4000, k * 4_000_000, 0, 1000, k * 4_000_000 + 50_000, 0] for k in range(100)]
+                write(os.path.join(run, "core_v.csv"), ["k", "sim_time_us", "t_act_rx_ns", "t_step_start_ns",
+                                                        "t_step_end_ns", "t_sns_tx_ns", "world_ns"], rows)
+                write(os.path.join(run, "impacts_v.csv"),
+                      ["sim_time_us", "obstacle", "approach_m_s", "l_impact_sim_ns", "l_impact_wall_ns"],
+                      [[24940000, "wall_east", 4.5, 4000000, 4000000]])
+                # 15 Hz; the frame is published render_ms + 1 ms after its step
+                frames = []
+                for k in range(40):
+                    step = 1_000_000_000 + k * 66_666_667
+                    frames.append([k + 1, k * 66667, w, h, step, step + 500_000, step + render_ms * 1_000_000,
+                                   step + (render_ms + 1) * 1_000_000])
+                write(os.path.join(run, "camera_v_down.csv"),
+                      ["frame_id", "sim_time_us", "width", "height", "t_step_ns", "t_render_start_ns",
+                       "t_render_end_ns", "t_published_ns"], frames)
+                runs.append(run)
+            r = rep.analyse_run(runs[1], 10)
+            self.assertEqual(len(r["cameras"]), 1)
+            cam = r["cameras"][0]
+            self.assertEqual(cam["size"], (640, 480))
+            self.assertEqual(len(cam["L_image"]), 35)  # the first five frames are the renderer's warm-up
+            self.assertAlmostEqual(cam["L_image"][0], 23000.0)
+            self.assertAlmostEqual(cam["T_image"][0], 66666.667, places=2)
+            self.assertAlmostEqual(cam["render"][0], 21500.0)
+            out = subprocess.run([sys.executable, os.path.join(HERE, "hilsim_report.py")] + runs +
+                                 ["--out", d, "--warmup", "10"], capture_output=True, text=True, check=True).stdout
+            self.assertIn("L_image 320x240 (v_down) [cam320] | 17.0000 |", out)
+            self.assertIn("L_image 640x480 (v_down) [cam640] | 23.0000 |", out)
+            try:
+                import matplotlib  # noqa: F401
+            except ImportError:
+                return
+            for fig in ("limage_camera.png", "timage_camera.png", "camera_trend.png"):
+                self.assertGreater(os.path.getsize(os.path.join(d, fig)), 1000, fig)
+
     def test_bad_csv_names_file_and_line(self):
         with tempfile.TemporaryDirectory() as d:
             write(os.path.join(d, "core_a.csv"), ["k", "t_sns_tx_ns"], [[0, "oops"]])

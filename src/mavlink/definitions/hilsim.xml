@@ -506,6 +506,57 @@
       <field type="uint8_t" name="gimbal_device_id">Associated gimbal, 0 if none.</field>
       <field type="uint8_t" name="camera_device_id">Camera id behind an autopilot (1-6), 0 for a MAVLink camera.</field>
     </message>
+    <message id="260" name="CAMERA_SETTINGS">
+      <description>A camera's mode and settings.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint8_t" name="mode_id" enum="CAMERA_MODE">Image, video or survey mode.</field>
+      <extensions/>
+      <field type="float" name="zoomLevel">Zoom, 0-100 or NaN when not known.</field>
+      <field type="float" name="focusLevel">Focus, 0-100 or NaN when not known.</field>
+      <field type="uint8_t" name="camera_device_id">Camera id behind an autopilot (1-6), 0 for a MAVLink camera.</field>
+    </message>
+    <message id="261" name="STORAGE_INFORMATION">
+      <description>Where a camera stores its images: capacity and state.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint8_t" name="storage_id">Storage index, from 1.</field>
+      <field type="uint8_t" name="storage_count">How many storages.</field>
+      <field type="uint8_t" name="status" enum="STORAGE_STATUS">Empty, unformatted, ready or not supported.</field>
+      <field type="float" name="total_capacity" units="MiB">Total size.</field>
+      <field type="float" name="used_capacity" units="MiB">Used.</field>
+      <field type="float" name="available_capacity" units="MiB">Free.</field>
+      <field type="float" name="read_speed" units="MiB/s">Read speed.</field>
+      <field type="float" name="write_speed" units="MiB/s">Write speed.</field>
+      <extensions/>
+      <field type="uint8_t" name="type" enum="STORAGE_TYPE">Kind of medium.</field>
+      <field type="char[32]" name="name">Name of the storage.</field>
+      <field type="uint8_t" name="storage_usage" enum="STORAGE_USAGE_FLAG">What it is used for (photos, video).</field>
+    </message>
+    <message id="262" name="CAMERA_CAPTURE_STATUS">
+      <description>Whether a camera is taking images or video, and how many.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint8_t" name="image_status">0 idle, 1 capturing, 2 interval set but idle, 3 interval capturing.</field>
+      <field type="uint8_t" name="video_status">0 idle, 1 recording.</field>
+      <field type="float" name="image_interval" units="s">Interval between images.</field>
+      <field type="uint32_t" name="recording_time_ms" units="ms">Time since video recording started.</field>
+      <field type="float" name="available_capacity" units="MiB">Free storage.</field>
+      <extensions/>
+      <field type="int32_t" name="image_count">Images taken.</field>
+      <field type="uint8_t" name="camera_device_id">Camera id behind an autopilot (1-6), 0 for a MAVLink camera.</field>
+    </message>
+    <message id="263" name="CAMERA_IMAGE_CAPTURED">
+      <description>An image was taken: where, when and where it is stored.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint64_t" name="time_utc" units="us">UTC time of the capture, 0 when not known.</field>
+      <field type="uint8_t" name="camera_id">Deprecated, 0.</field>
+      <field type="int32_t" name="lat" units="degE7">Latitude where taken.</field>
+      <field type="int32_t" name="lon" units="degE7">Longitude where taken.</field>
+      <field type="int32_t" name="alt" units="mm">Altitude above mean sea level.</field>
+      <field type="int32_t" name="relative_alt" units="mm">Altitude above the home position.</field>
+      <field type="float[4]" name="q">Camera attitude (w, x, y, z), NED.</field>
+      <field type="int32_t" name="image_index">Index of the image in this capture sequence, from 0.</field>
+      <field type="int8_t" name="capture_result">1 taken, 0 failed.</field>
+      <field type="char[205]" name="file_url">Where the image is, a URL.</field>
+    </message>
     <message id="269" name="VIDEO_STREAM_INFORMATION">
       <description>Description of a video stream.</description>
       <field type="uint8_t" name="stream_id">Stream id, from 1.</field>

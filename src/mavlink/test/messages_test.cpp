@@ -20,8 +20,8 @@ using namespace hilsim::mavlink::testing;
 TEST(Messages, AllRequestedMessagesAreTyped) {
   std::set<std::string> names;
   for_each_message_type([&](auto tag) { names.insert(decltype(tag)::type::kName); });
-  EXPECT_EQ(names.size(), 47u);
-  EXPECT_EQ(kTypedMessageCount, 47u);
+  EXPECT_EQ(names.size(), 51u);
+  EXPECT_EQ(kTypedMessageCount, 51u);
   for (const char* n : {"HEARTBEAT",
                         "SYS_STATUS",
                         "SYSTEM_TIME",
@@ -65,6 +65,10 @@ TEST(Messages, AllRequestedMessagesAreTyped) {
                         "STATUSTEXT",
                         "CAMERA_INFORMATION",
                         "VIDEO_STREAM_INFORMATION",
+                        "CAMERA_SETTINGS",
+                        "STORAGE_INFORMATION",
+                        "CAMERA_CAPTURE_STATUS",
+                        "CAMERA_IMAGE_CAPTURED",
                         "GIMBAL_MANAGER_INFORMATION",
                         "GIMBAL_MANAGER_STATUS",
                         "GIMBAL_MANAGER_SET_ATTITUDE",

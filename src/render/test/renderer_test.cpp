@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "math/rotation.h"
@@ -82,6 +83,85 @@ TEST(Renderer, ARedBoxAppearsWhereTheCameraModelProjectsIt) {
   EXPECT_NEAR(vmax + 1, pv1, 2.0);
   EXPECT_EQ(f.sim_time_ns, 0);
   EXPECT_EQ(f.frame_id, 1u);
+}
+
+TEST(Renderer, ADistortedLensBendsTheBoxWhereItsModelSays) {
+  world::WorldConfig c = flat_with_red_box();
+  c.objects[0].position_ned_m = Vec3(3.5, 4.0, -0.2);  // out towards a corner, where the lens bends most
+  Scene s(c);
+  CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+  cam.position_frd_m = Vec3(0, 0, 0.3);
+  cam.distortion = {-0.30, 0.08, 0.001, -0.002};
+  cam.depth = DepthFormat::kFloat32;
+  sim::RigidBodyState x;
+  x.p_ned_m = Vec3(0, 0, -8);
+  Frame f;
+  s.renderer->render(cam, 0, 0, 0, x, f);
+  int umin = 9999, umax = -1, vmin = 9999, vmax = -1;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const std::uint8_t* p = &f.rgb[(static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)) * 3];
+      if (p[0] > 80 && p[0] > 2 * p[1] && p[0] > 2 * p[2])
+        umin = std::min(umin, u), umax = std::max(umax, u), vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    }
+  ASSERT_GE(umax, 0) << "no red box in the image";
+  auto bounds = [&](const CameraConfig& model) {
+    Eigen::Vector4d b(1e9, -1e9, 1e9, -1e9);
+    for (double dn : {-0.2, 0.2})
+      for (double de : {-0.2, 0.2})
+        for (double d : {-0.4, 0.0}) {
+          const auto q =
+              project(model, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(3.5 + dn, 4.0 + de, d));
+          b = Eigen::Vector4d(std::min(b[0], q->x()), std::max(b[1], q->x()), std::min(b[2], q->y()),
+                              std::max(b[3], q->y()));
+        }
+    return b;
+  };
+  const Eigen::Vector4d lens = bounds(cam);
+  CameraConfig pinhole = cam;
+  pinhole.distortion = {};
+  const Eigen::Vector4d ideal = bounds(pinhole);
+  EXPECT_GT(std::abs(ideal[0] - lens[0]), 15.0) << "the lens must move the box visibly for this test to mean anything";
+  EXPECT_NEAR(umin, lens[0], 2.0);
+  EXPECT_NEAR(umax + 1, lens[1], 2.0);
+  EXPECT_NEAR(vmin, lens[2], 2.0);
+  EXPECT_NEAR(vmax + 1, lens[3], 2.0);
+  // the frame says which lens it was made with; depth still along the optical axis
+  EXPECT_EQ(f.distortion, cam.distortion);
+  EXPECT_NEAR(f.depth_m[240 * 640 + 320], 7.7, 0.08);
+  EXPECT_NEAR(f.depth_m[5 * 640 + 5], 7.7, 0.08) << "a level floor is at one depth, corners too";
+}
+
+TEST(Renderer, RandomizedLooksChangeTheNamedGeomOnlyAndRepeatForTheSeed) {
+  // the mean colour of the box's pixels and of a patch of floor, for a randomization seed (or none)
+  auto look = [](std::optional<std::uint64_t> seed, std::vector<std::uint8_t>* rgb = nullptr) {
+    world::WorldConfig c = flat_with_red_box();
+    c.objects[0].rgba = {0.6f, 0.5f, 0.4f, 1};
+    if (seed) c.randomize = world::RandomizeSpec{*seed, {"re*"}, 0.5, false};
+    Scene s(c);
+    CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+    cam.position_frd_m = Vec3(0, 0, 0.3);
+    sim::RigidBodyState x;
+    x.p_ned_m = Vec3(0, 0, -8);
+    Frame f;
+    s.renderer->render(cam, 0, 0, 0, x, f);
+    if (rgb) *rgb = f.rgb;
+    // the box's centre pixel (2 m N, 1.5 m E at 7.7 m: v 240 - 108, u 320 + 81) and a floor pixel
+    const auto px = [&](int u, int v) {
+      const std::uint8_t* p = &f.rgb[(static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)) * 3];
+      return Vec3(p[0], p[1], p[2]);
+    };
+    const auto q = project(cam, f.camera_p_ned_m, f.camera_q_ned_cam.toRotationMatrix(), Vec3(2.0, 1.5, -0.4));
+    return std::make_pair(px(static_cast<int>(q->x()), static_cast<int>(q->y())), px(100, 400));
+  };
+  const auto plain = look(std::nullopt);
+  std::vector<std::uint8_t> a1, a2;
+  const auto one = look(1, &a1), two = look(2), again = look(1, &a2);
+  EXPECT_EQ(again.first, one.first);
+  EXPECT_GT((one.first - plain.first).norm(), 8.0) << "seed 1 changes the box's colour";
+  EXPECT_GT((two.first - one.first).norm(), 8.0) << "another seed, another colour";
+  EXPECT_EQ((one.second - plain.second).norm(), 0.0) << "the floor is not listed: unchanged";
+  EXPECT_TRUE(a1 == a2) << "the same seed gives the same frame";
 }
 
 TEST(Renderer, DepthOfThePlaneBelowReadsItsDistance) {

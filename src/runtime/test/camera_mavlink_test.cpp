@@ -186,3 +186,173 @@ TEST(CameraGimbal, InformationStatusAndControlAsAGroundStationSeesThem) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+// the capture side: which frames are kept, and what a ground station is told
+struct CaptureRig : Rig {
+  // frames at 15 Hz of a 250 Hz sim (as CameraService::due says); the images kept
+  std::vector<std::pair<TimeNs, std::int32_t>> frames(double seconds) {
+    std::vector<std::pair<TimeNs, std::int32_t>> kept;
+    const int n = static_cast<int>(std::lround(seconds * kRateHz));
+    for (int k = 0; k < n; ++k) {
+      t_ns += static_cast<TimeNs>(kNsPerS / kRateHz);
+      ++step;
+      cams.gimbal_step(t_ns, 1.0 / kRateHz, 0);
+      if (!render::camera_due(15.0, kRateHz, step)) continue;
+      const std::int32_t index = cams.take_capture(0, t_ns);
+      if (index < 0) continue;
+      kept.emplace_back(t_ns, index);
+      CapturedImage im;
+      im.camera = 0;
+      im.index = index;
+      im.sim_time_ns = t_ns;
+      im.where = {47.397742, 8.545594, 488.0};
+      im.rel_alt_m = 10.0;
+      im.ok = true;
+      std::snprintf(im.url.data(), im.url.size(), "file:///tmp/x_%04d.jpg", index);
+      cams.captured(im, [&](const mavlink::Frame& r) { out.push_back(r); });
+    }
+    return kept;
+  }
+  std::uint64_t step = 0;
+};
+
+TEST(CameraCapture, ASingleCaptureKeepsTheNextFrameAndIsNotRepeatedOnARetransmit) {
+  CaptureRig r;
+  r.frames(0.5);
+  EXPECT_TRUE(r.frames(0.5).empty()) << "no capture asked for";
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0, 1, 7, 0, 0, 0})));
+  ASSERT_EQ(r.received<mavlink::CommandAck>().back().result, 0);
+  const TimeNs asked = r.t_ns;
+  const auto kept = r.frames(1.0);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].second, 0) << "indices count from 0";
+  EXPECT_LE(kept[0].first - asked, kNsPerS / 15 + kNsPerS / 250) << "the next frame";
+  const auto captured = r.received<mavlink::CameraImageCaptured>();
+  ASSERT_EQ(captured.size(), 1u);
+  EXPECT_EQ(captured[0].image_index, 0);
+  EXPECT_EQ(captured[0].capture_result, 1);
+  EXPECT_EQ(captured[0].lat, 473977420);
+  EXPECT_EQ(captured[0].lon, 85455940);
+  EXPECT_EQ(captured[0].alt, 488000);
+  EXPECT_EQ(captured[0].relative_alt, 10000);
+  EXPECT_STREQ(captured[0].file_url.data(), "file:///tmp/x_0000.jpg");
+  // the same command again (a lost ACK): acknowledged, not taken twice
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0, 1, 7, 0, 0, 0})));
+  EXPECT_EQ(r.received<mavlink::CommandAck>().back().result, 0);
+  EXPECT_TRUE(r.frames(1.0).empty());
+  // a new sequence number is a new image
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0, 1, 8, 0, 0, 0})));
+  const auto again = r.frames(1.0);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].second, 1);
+}
+
+TEST(CameraCapture, AnIntervalCaptureTakesAnImageEveryIntervalUntilStoppedOrCounted) {
+  CaptureRig r;
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0.5f, 0, 0, 0, 0, 0})));
+  auto kept = r.frames(2.0);
+  ASSERT_GE(kept.size(), 4u);
+  ASSERT_LE(kept.size(), 5u);
+  for (std::size_t i = 1; i < kept.size(); ++i) {
+    EXPECT_GE(kept[i].first - kept[i - 1].first, kNsPerS / 2);
+    EXPECT_LE(kept[i].first - kept[i - 1].first, kNsPerS / 2 + kNsPerS / 15 + kNsPerS / 250);
+  }
+  // the status a ground station polls: interval capture under way, the count so far
+  ASSERT_TRUE(r.send(r.command(512, {262, 0, 0, 0, 0, 0, 0})));
+  auto status = r.received<mavlink::CameraCaptureStatus>();
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0].image_status, 3);
+  EXPECT_FLOAT_EQ(status[0].image_interval, 0.5f);
+  EXPECT_EQ(status[0].image_count, static_cast<std::int32_t>(kept.size()));
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_STOP_CAPTURE, {0, 0, 0, 0, 0, 0, 0})));
+  EXPECT_TRUE(r.frames(1.0).empty());
+  ASSERT_TRUE(r.send(r.command(512, {262, 0, 0, 0, 0, 0, 0})));
+  EXPECT_EQ(r.received<mavlink::CameraCaptureStatus>().back().image_status, 0);
+  // three images at the frame rate (interval 0), then it stops by itself
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0, 3, 0, 0, 0, 0})));
+  kept = r.frames(1.0);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_LE(kept[2].first - kept[0].first, 2 * (kNsPerS / 15 + kNsPerS / 250));
+  // another sensor id than 0 / 1 / the component: refused
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {5, 0, 1, 0, 0, 0, 0})));
+  EXPECT_EQ(r.received<mavlink::CommandAck>().back().result, 2);
+}
+
+TEST(CameraCapture, CapturedImagesCanBeAskedForAgainByIndex) {
+  CaptureRig r;
+  ASSERT_TRUE(r.send(r.command(mavlink::MAV_CMD_IMAGE_START_CAPTURE, {0, 0, 4, 0, 0, 0, 0})));
+  ASSERT_EQ(r.frames(1.0).size(), 4u);
+  r.out.clear();
+  ASSERT_TRUE(r.send(r.command(512, {263, 2, 0, 0, 0, 0, 0})));  // image 2 alone
+  auto im = r.received<mavlink::CameraImageCaptured>();
+  ASSERT_EQ(im.size(), 1u);
+  EXPECT_EQ(im[0].image_index, 2);
+  r.out.clear();
+  ASSERT_TRUE(r.send(r.command(512, {263, 1, -1, 0, 0, 0, 0})));  // 1 and all after it
+  im = r.received<mavlink::CameraImageCaptured>();
+  ASSERT_EQ(im.size(), 3u);
+  EXPECT_EQ(im[0].image_index, 1);
+  EXPECT_EQ(im[2].image_index, 3);
+  r.out.clear();
+  ASSERT_TRUE(r.send(r.command(512, {263, 9, 0, 0, 0, 0, 0})));  // never taken
+  EXPECT_EQ(r.received<mavlink::CommandAck>().back().result, 2);
+  EXPECT_TRUE(r.received<mavlink::CameraImageCaptured>().empty());
+}
+
+TEST(CameraCapture, SettingsStorageModesAndTheStreamAnswerAsACameraDoes) {
+  CameraMavlink cams{3, {render::CameraConfig{}}, [](const std::string& dir) {
+                       EXPECT_EQ(dir, "captures");
+                       return CameraMavlink::Storage{1000.0, 250.0, 750.0};
+                     }};
+  std::vector<mavlink::Frame> out;
+  Rig helper;
+  auto send = [&](std::uint16_t cmd, std::array<float, 7> p) {
+    cams.handle(helper.command(cmd, p), 0, [&](const mavlink::Frame& f) { out.push_back(f); });
+  };
+  auto last = [&]<class M>(M m) {
+    for (auto it = out.rbegin(); it != out.rend(); ++it)
+      if (mavlink::unpack(*it, m)) return m;
+    ADD_FAILURE() << "no reply of that message";
+    return m;
+  };
+  send(512, {260, 0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(last(mavlink::CameraSettings{}).mode_id, mavlink::CAMERA_MODE_IMAGE);
+  send(mavlink::MAV_CMD_SET_CAMERA_MODE, {0, 1, 0, 0, 0, 0, 0});
+  EXPECT_EQ(last(mavlink::CommandAck{}).result, 0);
+  send(mavlink::MAV_CMD_REQUEST_CAMERA_SETTINGS, {1, 0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(last(mavlink::CameraSettings{}).mode_id, mavlink::CAMERA_MODE_VIDEO);
+  send(mavlink::MAV_CMD_SET_CAMERA_MODE, {0, 7, 0, 0, 0, 0, 0});
+  EXPECT_EQ(last(mavlink::CommandAck{}).result, 2) << "no such mode";
+  send(512, {261, 0, 0, 0, 0, 0, 0});
+  const mavlink::StorageInformation s = last(mavlink::StorageInformation{});
+  EXPECT_EQ(s.status, mavlink::STORAGE_STATUS_READY);
+  EXPECT_FLOAT_EQ(s.total_capacity, 1000.0f);
+  EXPECT_FLOAT_EQ(s.available_capacity, 750.0f);
+  EXPECT_STREQ(s.name.data(), "captures");
+  // the information says what the camera can do
+  send(512, {259, 0, 0, 0, 0, 0, 0});
+  const mavlink::CameraInformation info = last(mavlink::CameraInformation{});
+  EXPECT_TRUE(info.flags & mavlink::CAMERA_CAP_FLAGS_CAPTURE_IMAGE);
+  EXPECT_FALSE(info.flags & mavlink::CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM) << "this camera has no video";
+  // a camera without video refuses to stream; one with video stops and starts
+  send(mavlink::MAV_CMD_VIDEO_STOP_STREAMING, {0, 0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(last(mavlink::CommandAck{}).result, 3);
+  render::CameraConfig v;
+  v.video = "127.0.0.1:5600";
+  CameraMavlink video{3, {v}};
+  video.handle(helper.command(mavlink::MAV_CMD_VIDEO_STOP_STREAMING, {0, 0, 0, 0, 0, 0, 0}), 0,
+               [&](const mavlink::Frame& f) { out.push_back(f); });
+  EXPECT_EQ(last(mavlink::CommandAck{}).result, 0);
+  EXPECT_FALSE(video.video_streaming(0));
+  video.handle(helper.command(512, {269, 0, 0, 0, 0, 0, 0}), 0, [&](const mavlink::Frame& f) { out.push_back(f); });
+  EXPECT_EQ(last(mavlink::VideoStreamInformation{}).flags, 0) << "not running";
+  video.handle(helper.command(mavlink::MAV_CMD_VIDEO_START_STREAMING, {0, 0, 0, 0, 0, 0, 0}), 0,
+               [&](const mavlink::Frame& f) { out.push_back(f); });
+  EXPECT_TRUE(video.video_streaming(0));
+}
+
+}  // namespace
+}  // namespace hilsim::runtime

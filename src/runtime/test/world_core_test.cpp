@@ -686,3 +686,133 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "runtime/image_capture.h"
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Cameras, AnImageCaptureFromTheGroundStationWritesAGeotaggedJpegAndAnnouncesIt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hilsim_capture_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Listener gcs_socket;
+  const std::string yaml =
+      "scenario: {name: capture, duration_s: 3.0, realtime: false,\n"
+      "           origin: {lat_deg: 47.397742, lon_deg: 8.545594, alt_m: 488.0}}\n"
+      "ground_stations: [udp:127.0.0.1:" +
+      std::to_string(gcs_socket.port) +
+      "]\n"
+      "vehicles:\n"
+      "  - name: cap\n"
+      "    model: x500\n"
+      "    companion: none\n"
+      "    pose: {north_m: 10, east_m: -5}\n"
+      "    link: {kind: none, route_mavlink: true}\n"
+      "    cameras:\n"
+      "      - {name: down, width: 160, height: 120, fov_deg: 60, rate_hz: 10, shm: false,\n"
+      "         gimbal: {mode: stabilized, pitch_deg: -45, yaw_deg: 90}, capture_dir: " +
+      dir.string() + "}\nworld: {file: flat.xml}\n";
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(yaml, "capture.yaml"), opts);
+  core.start();
+  const int fd = gcs_socket.fd;
+  mavlink::Parser parser;
+  sockaddr_in hilsim{};
+  bool heard = false, sent = false, acked = false, asked_status = false;
+  std::vector<mavlink::CameraImageCaptured> captured;
+  std::vector<mavlink::CameraCaptureStatus> status;
+  testing::wait_for(
+      [&] {
+        std::uint8_t buf[2048];
+        sockaddr_in from{};
+        socklen_t len = sizeof from;
+        ssize_t n;
+        while ((n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len)) > 0) {
+          parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
+            mavlink::Heartbeat hb;
+            if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
+              heard = true;
+              hilsim = from;
+            }
+            mavlink::CommandAck a;
+            if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 2000 && a.result == 0) acked = true;
+            mavlink::CameraImageCaptured c;
+            if (mavlink::unpack(f, c) && f.compid == 100) captured.push_back(c);
+            mavlink::CameraCaptureStatus s;
+            if (mavlink::unpack(f, s) && f.compid == 100) status.push_back(s);
+          });
+        }
+        auto send = [&](std::uint16_t command, float p1, float p2, float p3, float p4) {
+          mavlink::CommandLong c;
+          c.target_system = 1;
+          c.target_component = 100;
+          c.command = command;
+          c.param1 = p1, c.param2 = p2, c.param3 = p3, c.param4 = p4;
+          const mavlink::Frame f = mavlink::pack(c, 255, 190, 0);
+          sendto(fd, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&hilsim), sizeof hilsim);
+        };
+        if (heard && !sent) {
+          send(2000, 0, 0.5f, 2, 0);  // MAV_CMD_IMAGE_START_CAPTURE: two images half a second apart
+          sent = true;
+        }
+        if (captured.size() >= 2 && !asked_status) {
+          send(512, 262, 0, 0, 0);  // CAMERA_CAPTURE_STATUS
+          asked_status = true;
+        }
+        return (asked_status && !status.empty()) || core.sessions()[0]->finished();
+      },
+      30);
+  core.stop();
+  EXPECT_TRUE(acked);
+  ASSERT_EQ(captured.size(), 2u);
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0].image_count, 2);
+  EXPECT_EQ(status[0].image_status, 0) << "done after two";
+  EXPECT_EQ(core.cameras()->stats(0, 0).images, 2u);
+  const geo::Geodesy geodesy({47.397742, 8.545594, 488.0});
+  for (int i = 0; i < 2; ++i) {
+    const mavlink::CameraImageCaptured& c = captured[static_cast<std::size_t>(i)];
+    EXPECT_EQ(c.image_index, i);
+    EXPECT_EQ(c.capture_result, 1);
+    const std::string url(c.file_url.data());
+    ASSERT_EQ(url.rfind("file://", 0), 0u) << url;
+    const std::string path = url.substr(7);
+    EXPECT_EQ(path, (dir / ("cap_down_000" + std::to_string(i) + ".jpg")).string());
+    ASSERT_TRUE(fs::exists(path));
+    std::ifstream in(path, std::ios::binary);
+    unsigned char soi[2] = {};
+    in.read(reinterpret_cast<char*>(soi), 2);
+    EXPECT_TRUE(soi[0] == 0xFF && soi[1] == 0xD8) << "a JPEG";
+    // the geotag: where the camera was (10 m N, 5 m W of the origin, on the ground), in the file and the message
+    const geo::GeodeticPosition where = geodesy.geodetic_from_ned(Vec3(10, -5, 0));
+    const auto tag = read_jpeg_geotag(path);
+    ASSERT_TRUE(tag);
+    EXPECT_NEAR(tag->lat_deg, where.lat_deg, 2e-7);  // about 2 cm
+    EXPECT_NEAR(tag->lon_deg, where.lon_deg, 3e-7);
+    EXPECT_NEAR(tag->alt_amsl_m, 488.0, 0.5);
+    EXPECT_NEAR(tag->heading_deg, 90.0, 1.0) << "looking East";
+    EXPECT_EQ(tag->width, 160);
+    EXPECT_EQ(tag->height, 120);
+    EXPECT_EQ(tag->make, "hilsim");
+    EXPECT_EQ(tag->model, "down");
+    EXPECT_NE(tag->description.find("cap/down image " + std::to_string(i)), std::string::npos) << tag->description;
+    EXPECT_NEAR(c.lat * 1e-7, where.lat_deg, 2e-7);
+    EXPECT_NEAR(c.lon * 1e-7, where.lon_deg, 3e-7);
+    EXPECT_NEAR(c.alt * 1e-3, 488.0, 0.5);
+    // q: the camera's attitude, 45 degrees down towards the East
+    const Vec3 axis = Quat(c.q[0], c.q[1], c.q[2], c.q[3]) * Vec3::UnitX();
+    EXPECT_NEAR(axis.y(), std::sqrt(0.5), 0.02);
+    EXPECT_NEAR(axis.z(), std::sqrt(0.5), 0.02);
+  }
+  EXPECT_GE(captured[1].time_boot_ms - captured[0].time_boot_ms, 500u) << "half a second apart in sim time";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
