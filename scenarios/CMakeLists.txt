@@ -86,6 +86,14 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim AND TARGET hilsim-autopilot)
   set_tests_properties(web.view_in_chromium PROPERTIES LABELS web TIMEOUT 240 RUN_SERIAL TRUE)
 endif()
 
+# an independent ground station (node-mavlink) finds the camera through the
+# router, gets its stream URI and takes two geotagged pictures
+if(HILSIM_BUILD_TESTS AND TARGET hilsim)
+  add_test(NAME camera.ground_station_discovers_and_captures
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/camera_gcs_test.sh ${PROJECT_BINARY_DIR} 24750 24751)
+  set_tests_properties(camera.ground_station_discovers_and_captures PROPERTIES LABELS camera TIMEOUT 120)
+endif()
+
 # a real PX4 SITL (HILSIM_PX4_BUILD, docs/autopilots/px4.md) flies the shipped
 # presets with a first-sender ground station; skipped (exit 77) without it
 if(HILSIM_BUILD_TESTS AND TARGET hilsim)

@@ -32,7 +32,7 @@ work=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$work"; }
 trap cleanup EXIT
-gcs_port=24550 port=24560
+gcs_port=34550 port=34560  # away from the tests' ports
 
 run() {  # NAME CAMERAS-YAML
   local name=$1 cams=$2 dir=$out/$1
@@ -71,5 +71,5 @@ for wh in 320x240 400x300 640x480 1280x720; do
 done
 run two640 ", cameras: [{name: down, width: 640, height: 480, fov_deg: 70, rate_hz: $rate},
        {name: front, width: 640, height: 480, fov_deg: 70, rate_hz: $rate, rpy_deg: [0, 0, 0]}]"
-"$build/apps/hilsim" report "$out"/none "$out"/cam* "$out"/two640 --out "$out" | tee "$out/report.txt"
+"$build/apps/hilsim" report "$out"/none "$out"/cam*x*/ "$out"/two640 --out "$out" | tee "$out/report.txt"
 echo "figures and summary.csv in $out"

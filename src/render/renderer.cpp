@@ -153,6 +153,10 @@ void apply_lighting(mjModel* m, const Lighting& l) {
   int sun = -1;
   for (int i = 0; i < m->nlight && sun < 0; ++i)
     if (m->light_directional[i]) sun = i;
+  for (int i = 0; i < m->nlight; ++i) {
+    const char* name = mj_id2name(m, mjOBJ_LIGHT, i);
+    if (name && std::strncmp(name, "vehicle_light:", 14) == 0) m->light_active[i] = l.vehicle_lights ? 1 : 0;
+  }
   if (sun >= 0) {
     const Vec3 d = l.sun_dir_enu.normalized();
     for (int k = 0; k < 3; ++k) {
@@ -216,7 +220,10 @@ SceneRenderer::SceneRenderer(const world::World& world, int max_width, int max_h
   s.model->vis.global.offwidth = std::max(s.model->vis.global.offwidth, max_width);
   s.model->vis.global.offheight = std::max(s.model->vis.global.offheight, max_height);
   s.model->vis.quality.offsamples = 0;
-  const std::optional<Lighting> light = lighting_preset(world.config().lighting);
+  const world::WorldConfig& wc = world.config();
+  const std::optional<Lighting> light = wc.solar_hours
+                                            ? daylight(sun_position(wc.latitude_deg, wc.day_of_year, *wc.solar_hours))
+                                            : lighting_preset(wc.lighting);
   if (light) apply_lighting(s.model, *light);
   apply_randomization(s.model, world.config().randomize);
   s.data = mj_makeData(s.model);

@@ -49,6 +49,8 @@ CameraService::CameraService(const world::World& world, std::vector<std::vector<
     stats_.emplace_back();
     timing_.emplace_back(cameras_[v].size(), std::vector<FrameTiming>(timing_rows_));
     timing_next_.emplace_back(cameras_[v].size(), 0);
+    in_flight_.emplace_back();
+    for (std::size_t c = 0; c < cameras_[v].size(); ++c) in_flight_[v].push_back(std::make_unique<std::atomic<int>>(0));
     for (const render::CameraConfig& c : cameras_[v]) {
       auto s = std::make_unique<Sink>();
       const std::size_t px = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
@@ -112,7 +114,16 @@ void CameraService::on_step(std::size_t v, std::uint64_t step, TimeNs t_ns, cons
       r.capture_where = k.capture_where;
       r.capture_rel_alt_m = k.capture_rel_alt_m;
     }
+    // real time: at most kMaxInFlight frames of a camera queued or being rendered;
+    // a renderer that falls behind drops ticks rather than letting latency grow
+    std::atomic<int>& in_flight = *in_flight_[v][c];
+    if (!wait && in_flight.load(std::memory_order_acquire) >= kMaxInFlight) {
+      ++stats_[v][c]->dropped;
+      continue;
+    }
+    in_flight.fetch_add(1, std::memory_order_acq_rel);
     if (!queues_[v]->push(r)) {
+      in_flight.fetch_sub(1, std::memory_order_acq_rel);
       ++stats_[v][c]->dropped;  // the renderer is behind: this tick's frame is not made
       continue;
     }
@@ -289,6 +300,7 @@ void CameraService::run(std::atomic<int>* ready, std::string* error) {
         const std::uint64_t lat = static_cast<std::uint64_t>(io::monotonic_now_ns() - r.queued_ns);
         st.latency_ns_total += lat;
         if (lat > st.latency_ns_max) st.latency_ns_max = lat;
+        in_flight_[v][r.camera]->fetch_sub(1, std::memory_order_acq_rel);
         done_[v].fetch_add(1, std::memory_order_release);
         done_[v].notify_all();
       }

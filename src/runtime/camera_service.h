@@ -13,8 +13,9 @@
 //   lockstep   the sim thread waits until its frame is published
 //              ("synchronous camera"): frames are a function of the sim
 //              state, so a lockstep run repeats bit for bit;
-//   real time  it never waits: a request finds the queue full only when the
-//              renderer is behind, and is then dropped (counted).
+//   real time  it never waits: a camera with kMaxInFlight frames queued or
+//              being rendered (the renderer is behind) drops the tick (counted),
+//              so a frame is never more than two frame times old.
 //
 // A frame can also be taken as an image (MAV_CMD_IMAGE_START_CAPTURE, see
 // runtime/camera_mavlink.h): the render thread writes it as a geotagged
@@ -145,6 +146,8 @@ class CameraService {
   std::size_t timing_rows_ = 0;
   std::vector<std::vector<std::vector<FrameTiming>>> timing_;  // [vehicle][camera]: a ring, render thread only
   std::vector<std::vector<std::uint64_t>> timing_next_;
+  static constexpr int kMaxInFlight = 2;
+  std::vector<std::vector<std::unique_ptr<std::atomic<int>>>> in_flight_;  // [vehicle][camera]
   std::unique_ptr<std::atomic<std::uint64_t>[]> requested_, done_;  // per vehicle
   std::atomic<std::uint64_t> pending_{0};
   std::atomic<bool> stop_{false};

@@ -195,6 +195,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (root.has("world")) {
     sc.has_world = true;
     sc.world = world::read_world_config(root["world"], std::filesystem::path(source_name).parent_path().string());
+    sc.world.latitude_deg = sc.origin.lat_deg;  // where the sun is
   }
   sc.ground_stations = parse_endpoint_list(root["ground_stations"]);
   if (!root.has("ground_stations")) sc.ground_stations.push_back("udp:127.0.0.1:14550");

@@ -110,6 +110,11 @@ std::string World::build_mjcf(const std::vector<VehicleEntry>& vehicles) const {
     x << "    <body name=\"vehicle:" << v.name << "\" mocap=\"true\" pos=\""
       << vec_text(enu_from_ned(v.initial.p_ned_m)) << "\" quat=\"" << quat_text(r) << "\">\n";
     for (const sim::CollisionGeom& g : v.shape.geoms) x << "      " << geom_xml(g) << "\n";
+    // its landing light, off: the cameras' renderer turns it on at night (render/renderer.h)
+    x << "      <light name=\"vehicle_light:" << v.name
+      << "\" active=\"false\" directional=\"false\" castshadow=\"false\" pos=\"0 0 -0.08\" dir=\"0 0 -1\""
+         " cutoff=\"55\" exponent=\"4\" attenuation=\"1 0 0.004\" diffuse=\"0.9 0.9 0.85\" specular=\"0.1 0.1 "
+         "0.1\"/>\n";
     x << "    </body>\n";
   }
   for (const ObjectSpec& o : config_.objects) {

@@ -1,5 +1,7 @@
 #include "world/world_config.h"
 
+#include <cstdio>
+
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -148,9 +150,31 @@ WorldConfig read_world_config(const ConfigNode& node, const std::string& base_di
   WorldConfig c;
   if (!node.defined()) return c;
   if (!node.is_map()) node.fail("expected a map (file, objects, terrain, sounds, areas, vehicle_collisions)");
-  node.expect_keys(
-      {"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas", "lighting", "randomize"});
+  node.expect_keys({"address", "file", "vehicle_collisions", "terrain", "objects", "sounds", "areas", "lighting",
+                    "randomize", "time_of_day", "date"});
   c.where = node.where();
+  if (node.has("time_of_day")) {
+    if (node.has("lighting")) node["time_of_day"].fail("give lighting (a preset) or time_of_day (the sun), not both");
+    const std::string t = node.get_string("time_of_day", "");
+    int hh = -1, mm = -1;
+    char extra = 0;
+    if (std::sscanf(t.c_str(), "%d:%d%c", &hh, &mm, &extra) != 2 || hh < 0 || hh > 24 || mm < 0 || mm > 59 ||
+        (hh == 24 && mm != 0))
+      node["time_of_day"].fail("expected HH:MM (local solar time, 00:00 to 24:00), got '" + t + "'");
+    c.solar_hours = hh + mm / 60.0;
+  }
+  if (node.has("date")) {
+    if (!node.has("time_of_day")) node["date"].fail("a date needs a time_of_day");
+    const std::string d = node.get_string("date", "");
+    int month = 0, day = 0;
+    char extra = 0;
+    static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (std::sscanf(d.c_str(), "%d-%d%c", &month, &day, &extra) != 2 || month < 1 || month > 12 || day < 1 ||
+        day > kDays[month - 1])
+      node["date"].fail("expected MM-DD (a month and a day), got '" + d + "'");
+    c.day_of_year = day;
+    for (int k = 0; k + 1 < month; ++k) c.day_of_year += kDays[k];
+  }
   if (node.has("randomize")) {
     const ConfigNode r = node["randomize"];
     if (!r.is_map()) r.fail("expected {seed, geoms: [names], colour: 0..1, materials: true|false}");

@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,6 +112,11 @@ struct WorldConfig {
   std::vector<SoundSpec> sounds;
   std::vector<AreaSpec> areas;
   std::string lighting = "as-is";  // a lighting preset for the cameras (render/lighting.h)
+  // or the sun from the time of day: `time_of_day: "17:30"` (local solar time),
+  // `date: "06-21"` (month-day), at the scenario origin's latitude
+  std::optional<double> solar_hours;
+  int day_of_year = 172;
+  double latitude_deg = 47.397742;  // the scenario sets it from its origin
   RandomizeSpec randomize;  // for the cameras (render/renderer.h)
   std::string where;  // file:line of the section
 };

@@ -196,10 +196,12 @@ def histograms(plt, data, title, path, bins, top):
     return path
 
 
-def by_size(runs, key):
-    """camera samples of one measure, pooled per image size over all runs"""
+def by_size(runs, key, single=False):
+    """camera samples of one measure, pooled per image size over all runs (single: runs with one camera only)"""
     pooled = {}
     for r in runs:
+        if single and len(r["cameras"]) != 1:
+            continue
         for cam in r["cameras"]:
             pooled.setdefault(cam["size"], []).extend(cam[key])
     return dict(sorted(pooled.items(), key=lambda kv: kv[0][0] * kv[0][1]))
@@ -214,14 +216,14 @@ def plot_cameras(runs, outdir, plt):
         if data:
             written.append(histograms(plt, data, title, os.path.join(outdir, fname), 100, 0.995))
     # Fig. 24: the trend with the image size; L_impact from the runs with a camera of that size
-    lat, tim = by_size(runs, "L_image"), by_size(runs, "T_image")
+    # (runs with one camera: the image size is then the only thing that changes)
+    lat, tim = by_size(runs, "L_image", True), by_size(runs, "T_image", True)
     if not lat:
         return written
     impact = {}
     for r in runs:
-        sizes = {cam["size"] for cam in r["cameras"]}
-        for size in sizes:
-            impact.setdefault(size, []).extend(r["L_impact_wall"])
+        if len(r["cameras"]) == 1:
+            impact.setdefault(r["cameras"][0]["size"], []).extend(r["L_impact_wall"])
     no_camera = [x for r in runs if not r["cameras"] for x in r["L_impact_wall"]]
     fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
     sizes = sorted(lat, key=lambda wh: wh[0] * wh[1])

@@ -59,6 +59,23 @@ TEST(CameraModel, ConfigReadsIntrinsicsAndRejectsBadOnes) {
   EXPECT_THROW(read_cameras(ConfigNode::load_string("[{name: a}, {name: a}]", "c.yaml"), 250), ConfigError);
   EXPECT_EQ(read_camera_config(ConfigNode::load_string("{noise_std: 4}", "c.yaml"), 250).noise_std, 4.0);
   EXPECT_THROW(read_camera_config(ConfigNode::load_string("{noise_std: -1}", "c.yaml"), 250), ConfigError);
+  // the lens and the capture settings
+  const CameraConfig lens = read_camera_config(
+      ConfigNode::load_string("{distortion: [-0.2, 0.05, 0.001, 0], capture_dir: shots, jpeg_quality: 75}", "c.yaml"),
+      250);
+  EXPECT_TRUE(lens.distorted());
+  EXPECT_DOUBLE_EQ(lens.distortion[0], -0.2);
+  EXPECT_EQ(lens.capture_dir, "shots");
+  EXPECT_EQ(lens.jpeg_quality, 75);
+  EXPECT_FALSE(read_camera_config(ConfigNode::load_string("{}", "c.yaml"), 250).distorted());
+  for (const char* bad : {"{distortion: [0.1, 0.2]}", "{distortion: [3, 0, 0, 0]}", "{jpeg_quality: 0}"}) {
+    try {
+      read_camera_config(ConfigNode::load_string(bad, "c.yaml"), 250);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml:1:"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(CameraModel, PixelNoiseHasItsStandardDeviationAndRepeatsForTheSameSeed) {

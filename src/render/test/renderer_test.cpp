@@ -238,10 +238,11 @@ double mean_grey(const Frame& f) {
   return sum / static_cast<double>(f.rgb.size());
 }
 
-Frame landing_view(const std::string& lighting, double height_m) {
+Frame landing_view(const std::string& lighting, double height_m, std::optional<double> solar_hours = std::nullopt) {
   world::WorldConfig c;
   c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
   c.lighting = lighting;
+  c.solar_hours = solar_hours;  // June 21st at 47.4 N unless set
   Scene s(c, Vec3(-2, -3, -height_m));
   CameraConfig cam = with_fov(CameraConfig{}, 60.0);
   cam.stabilized = true;
@@ -265,6 +266,50 @@ TEST(Renderer, LightingPresetsChangeTheImage) {
   EXPECT_GT(std::abs(fog_far - noon_far), 20.0);
   std::printf("mean grey at 12 m: noon %.1f, dusk %.1f, night %.1f; at 60 m: noon %.1f, fog %.1f\n", noon, dusk, night,
               noon_far, fog_far);
+}
+
+TEST(Renderer, AtNightTheVehiclesLandingLightLightsTheGroundUnderIt) {
+  // open grass 4 m below, away from the pad and the crates: the middle of the image against its corners
+  auto centre_over_corner = [](const std::string& lighting) {
+    world::WorldConfig c;
+    c.file = std::string(HILSIM_SOURCE_DIR) + "/worlds/landing.xml";
+    c.lighting = lighting;
+    Scene s(c, Vec3(20, -20, -4));
+    CameraConfig cam = with_fov(CameraConfig{}, 60.0);
+    cam.stabilized = true;
+    sim::RigidBodyState x;
+    x.p_ned_m = Vec3(20, -20, -4);
+    Frame f;
+    s.renderer->render(cam, 0, 0, 0, x, f);
+    auto patch = [&](int u0, int v0) {
+      double sum = 0;
+      for (int v = v0; v < v0 + 40; ++v)
+        for (int u = u0; u < u0 + 40; ++u)
+          for (int k = 0; k < 3; ++k)
+            sum += f.rgb[(static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)) * 3 + k];
+      return sum / (40.0 * 40.0 * 3.0);
+    };
+    const double corners = 0.25 * (patch(0, 0) + patch(600, 0) + patch(0, 440) + patch(600, 440));
+    return patch(300, 220) / std::max(corners, 1.0);
+  };
+  const double night = centre_over_corner("night"), noon = centre_over_corner("noon");
+  std::printf("centre / corner brightness: night %.2f, noon %.2f\n", night, noon);
+  EXPECT_GT(night, 1.5) << "a pool of light under the vehicle";
+  EXPECT_LT(noon, 1.3) << "by day the lights are off";
+}
+
+TEST(Renderer, TheTimeOfDayMovesTheSunAndTheLight) {
+  // June 21st at 47.4 N: the sun 66 degrees up at 12:00, 15 at 19:00, below the horizon at 21:30
+  const double noon = mean_grey(landing_view("as-is", 12, 12.0));
+  const double evening = mean_grey(landing_view("as-is", 12, 19.0));
+  const double late = mean_grey(landing_view("as-is", 12, 21.5));
+  const double midnight = mean_grey(landing_view("as-is", 12, 0.0));
+  EXPECT_GT(noon, evening + 10);
+  EXPECT_GT(evening, late + 10);
+  EXPECT_GE(late, midnight);
+  EXPECT_NEAR(midnight, mean_grey(landing_view("night", 12)), 2.0) << "after dark: moonlight, as the night preset";
+  std::printf("mean grey at 12 m on June 21st: 12:00 %.1f, 19:00 %.1f, 21:30 %.1f, 00:00 %.1f\n", noon, evening, late,
+              midnight);
 }
 
 }  // namespace

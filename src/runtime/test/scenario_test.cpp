@@ -152,6 +152,33 @@ TEST(Scenario, WorldSectionIsReadAndItsErrorsNameThePlace) {
   EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown lighting preset 'sunny' (one of: as-is, noon, morning"), std::string::npos) << e;
 
+  // the sun from the clock, at the origin's latitude
+  const Scenario sun = parse_scenario(
+      "scenario: {origin: {lat_deg: -33.9, lon_deg: 151.2}}\nvehicles:\n  - {name: a}\n"
+      "world: {time_of_day: \"17:45\", date: \"03-01\"}\n",
+      "w.yaml");
+  ASSERT_TRUE(sun.world.solar_hours);
+  EXPECT_DOUBLE_EQ(*sun.world.solar_hours, 17.75);
+  EXPECT_EQ(sun.world.day_of_year, 60);
+  EXPECT_DOUBLE_EQ(sun.world.latitude_deg, -33.9);
+  e = error_of("vehicles:\n  - {name: a}\nworld: {time_of_day: \"25:00\"}\n");
+  EXPECT_NE(e.find("world.time_of_day"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected HH:MM"), std::string::npos) << e;
+  e = error_of("vehicles:\n  - {name: a}\nworld: {time_of_day: \"12:00\", date: \"02-30\"}\n");
+  EXPECT_NE(e.find("expected MM-DD"), std::string::npos) << e;
+  e = error_of("vehicles:\n  - {name: a}\nworld: {time_of_day: \"12:00\", lighting: dusk}\n");
+  EXPECT_NE(e.find("not both"), std::string::npos) << e;
+  // per-run looks
+  const Scenario looks = parse_scenario(
+      "vehicles:\n  - {name: a}\nworld: {randomize: {seed: 5, geoms: [pad, \"crate_*\"], colour: 0.2}}\n", "w.yaml");
+  EXPECT_EQ(looks.world.randomize.seed, 5u);
+  EXPECT_EQ(looks.world.randomize.geoms.size(), 2u);
+  EXPECT_TRUE(looks.world.randomize.any());
+  e = error_of("vehicles:\n  - {name: a}\nworld: {randomize: {geoms: [pad]}}\n");
+  EXPECT_NE(e.find("nothing to change"), std::string::npos) << e;
+  e = error_of("vehicles:\n  - {name: a}\nworld: {randomize: {geoms: [\"c*x\"], colour: 0.1}}\n");
+  EXPECT_NE(e.find("world.randomize.geoms[0]"), std::string::npos) << e;
+
   e = error_of("vehicles:\n  - {name: a}\nworld: {file: no_such_world.xml}\n");
   EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("world file 'no_such_world.xml' not found"), std::string::npos) << e;
