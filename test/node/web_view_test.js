@@ -85,7 +85,8 @@ async function api(pathname, body) {
 
 // the blob of one colour in the WebGL canvas: centroid and pixel count (test code, run in the page)
 function findBlob({ r, g, b, tol }) {
-  const src = document.querySelector('#view canvas');
+  // drawn and read in this one task: the page does not keep its drawing buffer between frames
+  const src = window.hilsim.snapshot();
   const c = document.createElement('canvas');
   c.width = src.width; c.height = src.height;
   const g2 = c.getContext('2d');
@@ -119,7 +120,8 @@ function findBlob({ r, g, b, tol }) {
 
   // 2. the vehicle where the simulation says it is (top view, 24 m up over the origin, fov 50)
   const H = 24, fov = 50;
-  await page.goto(`${url}?view=top&center=0,0&height=${H}&fov=${fov}`, { waitUntil: 'load' });
+  // full resolution (the default, auto, lowers it on a software WebGL): the blob needs its pixels
+  await page.goto(`${url}?view=top&center=0,0&height=${H}&fov=${fov}&quality=high`, { waitUntil: 'load' });
   await until(() => page.evaluate(() => window.hilsim.ready && window.hilsim.frames > 10), 20000);
   await sleep(500);
   const blob = await page.evaluate(findBlob, { r: 200, g: 90, b: 170, tol: 60 });

@@ -12,11 +12,49 @@ const params = new URLSearchParams(location.search);
 const $ = (id) => document.getElementById(id);
 
 // exposed for tests and the curious: the last scene and state, frames drawn
-const hilsim = (window.hilsim = { scene: null, state: null, frames: 0, ready: false, errors: [], camera: null });
+const hilsim = (window.hilsim = { scene: null, state: null, frames: 0, ready: false, errors: [], camera: null, quality: null });
 
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
-renderer.shadowMap.type = THREE.PCFSoftShadowMap;
+// ---- quality: what the machine can draw ------------------------------------
+// ?quality=high|medium|low fixes it; auto (the default) starts at high (medium
+// on a software WebGL: SwiftShader or llvmpipe, as on a server without a GPU),
+// steps down while the view draws under 20 frames/s and back up above 45
+const QUALITY = {
+  high: { pixelRatio: Math.min(window.devicePixelRatio, 2), shadows: true, shadowMap: 2048, soft: true },
+  medium: { pixelRatio: 0.75, shadows: true, shadowMap: 1024, soft: false },
+  low: { pixelRatio: 0.5, shadows: false, shadowMap: 1024, soft: false },
+};
+const LEVELS = ['low', 'medium', 'high'];
+function softwareWebGL() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2') || document.createElement('canvas').getContext('webgl');
+    const ext = gl && gl.getExtension('WEBGL_debug_renderer_info');
+    const name = ext ? String(gl.getParameter(ext.UNMASKED_RENDERER_WEBGL)) : '';
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  } catch (e) {
+    return false;
+  }
+}
+const asked = QUALITY[params.get('quality')] ? params.get('quality') : 'auto';
+const software = softwareWebGL();
+let level = asked !== 'auto' ? asked : software ? 'medium' : 'high';
+// multisampling is chosen once, with the context: only where the GPU can afford it;
+// no preserveDrawingBuffer (a copy per frame): tests read frames through hilsim.snapshot()
+const renderer = new THREE.WebGLRenderer({ antialias: level === 'high' });
+const quality = { asked, level, software, antialias: level === 'high', fps: 0, changes: 0 };
+function applyQuality() {
+  const q = QUALITY[level];
+  renderer.setPixelRatio(q.pixelRatio);
+  renderer.shadowMap.type = q.soft ? THREE.PCFSoftShadowMap : THREE.PCFShadowMap;
+  if (sun) {
+    sun.castShadow = q.shadows;
+    if (sun.shadow.mapSize.x !== q.shadowMap) {
+      sun.shadow.mapSize.set(q.shadowMap, q.shadowMap);
+      if (sun.shadow.map) { sun.shadow.map.dispose(); sun.shadow.map = null; }
+    }
+  }
+  Object.assign(quality, { level, pixelRatio: q.pixelRatio, shadows: q.shadows });
+  if (typeof resize === 'function') resize();
+}
 $('view').appendChild(renderer.domElement);
 const scene3 = new THREE.Scene();
 const camera = new THREE.PerspectiveCamera(Number(params.get('fov') || 50), 1, 0.1, 3000);
@@ -44,7 +82,15 @@ function resize() {
   camera.updateProjectionMatrix();
 }
 window.addEventListener('resize', resize);
-resize();
+applyQuality();
+hilsim.quality = quality;
+hilsim.three = { scene: scene3, renderer };  // for benchmarks poking at the scene
+// the canvas with a frame drawn just now: the drawing buffer is not kept between
+// frames (cheaper in software WebGL), so a reader draws and reads in one task
+hilsim.snapshot = () => {
+  renderer.render(scene3, camera);
+  return renderer.domElement;
+};
 
 function toast(text, bad) {
   const t = $('toast');
@@ -75,6 +121,7 @@ function onScene(msg) {
   readonly = !!msg.readonly;
   $('scenario').textContent = `${s.scenario} · ${s.vehicles.length} vehicle(s) · ${s.sync}`;
   sun = applyLighting(s.lighting, scene3, renderer);
+  applyQuality();
   sunDir = sun.position.clone().normalize();
   objects = buildWorld(s, scene3);
   fleet = new Fleet(s, scene3);
@@ -415,7 +462,32 @@ function frame(t) {
   else placeCamera();
   renderer.render(scene3, camera);
   hilsim.frames++;
+  adapt(t);
   requestAnimationFrame(frame);
+}
+
+// every 2 s: the frame rate drawn, and (auto) one step down below 20 frames/s, up above 45
+let windowStart = null, windowFrames = 0, fastWindows = 0;
+function adapt(t) {
+  if (windowStart === null) { windowStart = t; windowFrames = 0; return; }
+  ++windowFrames;
+  if (t - windowStart < 2000) return;
+  quality.fps = Math.round((1000 * windowFrames) / (t - windowStart) * 10) / 10;
+  windowStart = t;
+  windowFrames = 0;
+  if (asked !== 'auto' || !hilsim.scene) return;
+  const i = LEVELS.indexOf(level);
+  fastWindows = quality.fps > 45 ? fastWindows + 1 : 0;
+  if (quality.fps < 20 && i > 0) {
+    level = LEVELS[i - 1];
+  } else if (fastWindows >= 2 && i < LEVELS.length - 1) {
+    level = LEVELS[i + 1];
+    fastWindows = 0;
+  } else {
+    return;
+  }
+  quality.changes++;
+  applyQuality();
 }
 requestAnimationFrame(frame);
 window.addEventListener('error', (e) => hilsim.errors.push(String(e.message)));

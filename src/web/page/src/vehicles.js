@@ -11,12 +11,13 @@ export function vehicleColor(i) {
   return new THREE.Color().setHSL((i * 0.618) % 1, 0.85, 0.55);
 }
 
-function partGeometry(p) {
+// coarse: fewer segments for big fleets (a software WebGL spends its time on their triangles)
+function partGeometry(p, coarse) {
   const [a, b, c] = p.size;
   switch (p.type) {
-    case 'sphere': return new THREE.SphereGeometry(a, 16, 12);
-    case 'cylinder': return new THREE.CylinderGeometry(a, a, 2 * b, 24).rotateX(Math.PI / 2);
-    case 'capsule': return new THREE.CapsuleGeometry(a, 2 * b, 4, 8).rotateX(Math.PI / 2);
+    case 'sphere': return coarse ? new THREE.SphereGeometry(a, 8, 6) : new THREE.SphereGeometry(a, 16, 12);
+    case 'cylinder': return new THREE.CylinderGeometry(a, a, 2 * b, coarse ? 10 : 24, 1, coarse).rotateX(Math.PI / 2);
+    case 'capsule': return new THREE.CapsuleGeometry(a, 2 * b, coarse ? 1 : 4, coarse ? 5 : 8).rotateX(Math.PI / 2);
     default: return new THREE.BoxGeometry(2 * a, 2 * b, 2 * c);
   }
 }
@@ -37,12 +38,13 @@ export class Fleet {
     const dark = new THREE.MeshLambertMaterial({ color: 0x30343a });
     const disc = new THREE.MeshLambertMaterial({ color: 0xdadde2, transparent: true, opacity: 0.28, depthWrite: false });
     const blade = new THREE.MeshLambertMaterial({ color: 0x15171a });
+    const coarse = this.vehicles.length > 20;
     for (const { shape, members } of byModel.values()) {
       for (const p of shape) {
         const local = new THREE.Matrix4().compose(new THREE.Vector3(...p.pos), quatOf(p.quat), new THREE.Vector3(1, 1, 1));
         const isBody = p.label === 'body';
         const mat = isBody ? new THREE.MeshLambertMaterial({ color: 0xffffff, emissive: 0x222222 }) : p.rotor >= 0 ? disc : dark;
-        const mesh = new THREE.InstancedMesh(partGeometry(p), mat, members.length);
+        const mesh = new THREE.InstancedMesh(partGeometry(p, coarse), mat, members.length);
         mesh.castShadow = p.rotor < 0;
         mesh.frustumCulled = false;
         mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
