@@ -47,6 +47,21 @@ struct Listener {
       p.feed(buf, static_cast<std::size_t>(n), on_frame);
     }
   }
+  // the same, with the sender's address of each datagram (hilsim's router, to answer)
+  template <class F>
+  void drain_from(mavlink::Parser& p, F&& on_frame) {
+    std::uint8_t buf[4096];
+    for (;;) {
+      sockaddr_in from{};
+      socklen_t len = sizeof from;
+      const ssize_t n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
+      if (n <= 0) return;
+      p.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) { on_frame(f, from); });
+    }
+  }
+  void send_to(const mavlink::Frame& f, const sockaddr_in& to) const {
+    sendto(fd, f.data(), f.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  }
 };
 
 TEST(WorldCore, WorldSensorsReportToTheGroundStationAsMavlink) {
@@ -618,22 +633,16 @@ TEST(Cameras, AGimbalCommandFromTheGroundStationPointsTheCameraAtItsSlewRate) {
   std::vector<std::uint8_t> px;
   testing::wait_for(
       [&] {
-        std::uint8_t buf[2048];
-        sockaddr_in from{};
-        socklen_t len = sizeof from;
-        ssize_t n;
-        while ((n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len)) > 0) {
-          parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
-            mavlink::Heartbeat hb;
-            if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
-              heard = true;
-              hilsim = from;
-            }
-            mavlink::CommandAck a;
-            if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 1000 && a.result == 0) acked = true;
-            if (f.msgid == mavlink::GimbalDeviceAttitudeStatus::kId && f.compid == 100) ++attitude_status;
-          });
-        }
+        gcs_socket.drain_from(parser, [&](const mavlink::Frame& f, const sockaddr_in& from) {
+          mavlink::Heartbeat hb;
+          if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
+            heard = true;
+            hilsim = from;
+          }
+          mavlink::CommandAck a;
+          if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 1000 && a.result == 0) acked = true;
+          if (f.msgid == mavlink::GimbalDeviceAttitudeStatus::kId && f.compid == 100) ++attitude_status;
+        });
         if (heard && !sent) {
           mavlink::CommandLong c;
           c.target_system = 1;
@@ -721,7 +730,6 @@ TEST(Cameras, AnImageCaptureFromTheGroundStationWritesAGeotaggedJpegAndAnnounces
   opts.quiet = true;
   FrameworkCore core(parse_scenario(yaml, "capture.yaml"), opts);
   core.start();
-  const int fd = gcs_socket.fd;
   mavlink::Parser parser;
   sockaddr_in hilsim{};
   bool heard = false, sent = false, acked = false, asked_status = false;
@@ -729,33 +737,26 @@ TEST(Cameras, AnImageCaptureFromTheGroundStationWritesAGeotaggedJpegAndAnnounces
   std::vector<mavlink::CameraCaptureStatus> status;
   testing::wait_for(
       [&] {
-        std::uint8_t buf[2048];
-        sockaddr_in from{};
-        socklen_t len = sizeof from;
-        ssize_t n;
-        while ((n = recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len)) > 0) {
-          parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
-            mavlink::Heartbeat hb;
-            if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
-              heard = true;
-              hilsim = from;
-            }
-            mavlink::CommandAck a;
-            if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 2000 && a.result == 0) acked = true;
-            mavlink::CameraImageCaptured c;
-            if (mavlink::unpack(f, c) && f.compid == 100) captured.push_back(c);
-            mavlink::CameraCaptureStatus s;
-            if (mavlink::unpack(f, s) && f.compid == 100) status.push_back(s);
-          });
-        }
+        gcs_socket.drain_from(parser, [&](const mavlink::Frame& f, const sockaddr_in& from) {
+          mavlink::Heartbeat hb;
+          if (mavlink::unpack(f, hb) && f.compid == 100 && !heard) {
+            heard = true;
+            hilsim = from;
+          }
+          mavlink::CommandAck a;
+          if (mavlink::unpack(f, a) && f.compid == 100 && a.command == 2000 && a.result == 0) acked = true;
+          mavlink::CameraImageCaptured c;
+          if (mavlink::unpack(f, c) && f.compid == 100) captured.push_back(c);
+          mavlink::CameraCaptureStatus s;
+          if (mavlink::unpack(f, s) && f.compid == 100) status.push_back(s);
+        });
         auto send = [&](std::uint16_t command, float p1, float p2, float p3, float p4) {
           mavlink::CommandLong c;
           c.target_system = 1;
           c.target_component = 100;
           c.command = command;
           c.param1 = p1, c.param2 = p2, c.param3 = p3, c.param4 = p4;
-          const mavlink::Frame f = mavlink::pack(c, 255, 190, 0);
-          sendto(fd, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&hilsim), sizeof hilsim);
+          gcs_socket.send_to(mavlink::pack(c, 255, 190, 0), hilsim);
         };
         if (heard && !sent) {
           send(2000, 0, 0.5f, 2, 0);  // MAV_CMD_IMAGE_START_CAPTURE: two images half a second apart
