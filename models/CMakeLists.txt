@@ -6,7 +6,9 @@ function(hilsim_c_model target)
   # only the plug-in header: the sim library's include root, not the library
   target_include_directories(${target} PRIVATE ${PROJECT_BINARY_DIR}/include/sim)
   target_link_libraries(${target} PRIVATE hilsim_warnings m)
-  set_target_properties(${target} PROPERTIES C_VISIBILITY_PRESET hidden C_STANDARD 11 C_EXTENSIONS OFF)
+  # the build tree mirrors the install prefix: <prefix>/lib/hilsim is where plug-ins may load from
+  set_target_properties(${target} PROPERTIES C_VISIBILITY_PRESET hidden C_STANDARD 11 C_EXTENSIONS OFF
+                                             LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/hilsim)
 endfunction()
 
 hilsim_c_model(hilsim_c_quadrotor)

@@ -11,7 +11,7 @@ trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/first" >/dev/null
 mv "$work/first" "$work/moved"
 prefix=$work/moved
-unset HILSIM_DATA_DIR HILSIM_MODEL_PATH HILSIM_AIRFRAME_PATH
+unset HILSIM_DATA_DIR HILSIM_MODEL_PATH HILSIM_AIRFRAME_PATH HILSIM_PLUGIN_PATH
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -29,6 +29,18 @@ done
 # a preset by name
 "$prefix/bin/hilsim-model" x500 --seconds 0.5 --out "$work/x500.csv" >/dev/null || fail "hilsim-model x500"
 [ "$(wc -l < "$work/x500.csv")" -gt 10 ] || fail "hilsim-model wrote no rows"
+# the example C model plug-in: loads from <prefix>/lib/hilsim, and a copy elsewhere is refused
+plugin=$prefix/lib/hilsim/libhilsim_c_quadrotor.so
+[ -f "$plugin" ] || fail "lib/hilsim/libhilsim_c_quadrotor.so not installed"
+printf 'type: c_model\nlibrary: %s\n' "$plugin" > "$work/cquad.yaml"
+"$prefix/bin/hilsim-model" "$work/cquad.yaml" --seconds 0.2 --out "$work/cquad.csv" >/dev/null ||
+  fail "hilsim-model with the installed plug-in"
+cp "$plugin" "$work/copy.so"
+printf 'type: c_model\nlibrary: copy.so\n' > "$work/copy.yaml"
+if "$prefix/bin/hilsim-model" "$work/copy.yaml" --seconds 0.2 --out "$work/copy.csv" 2> "$work/copy.err" >/dev/null; then
+  fail "a plug-in outside the plug-in directories was loaded"
+fi
+grep -q "is not in a plug-in directory" "$work/copy.err" || fail "no clear refusal: $(cat "$work/copy.err")"
 # the autopilot's airframes by SYS_AUTOSTART id
 list=$("$prefix/bin/hilsim-autopilot" --list-airframes) || fail "hilsim-autopilot --list-airframes"
 for id in 4001 10016 6001; do

@@ -61,4 +61,17 @@ std::string describe_data_dirs(std::string_view kind) {
   return out.empty() ? "(none: set HILSIM_DATA_DIR)" : out;
 }
 
+std::vector<std::string> plugin_dirs() {
+  std::vector<std::string> candidates = env_path_list("HILSIM_PLUGIN_PATH");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && exe.has_parent_path()) candidates.push_back((exe.parent_path().parent_path() / "lib" / "hilsim").string());
+  std::vector<std::string> dirs;
+  for (const std::string& c : candidates) {
+    const fs::path d = fs::canonical(c, ec);
+    if (!ec && fs::is_directory(d, ec)) dirs.push_back(d.string());
+  }
+  return dirs;
+}
+
 }  // namespace hilsim

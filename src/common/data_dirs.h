@@ -33,5 +33,10 @@ std::vector<std::string> data_dirs(std::string_view kind);
 std::string find_data_file(std::string_view kind, std::string_view relative_path);
 // "a, b, c" of data_dirs(kind) or of the roots, for error messages
 std::string describe_data_dirs(std::string_view kind);
+// Where a scenario's C model plug-ins may come from (a plug-in is code run
+// inside hilsim): each directory of $HILSIM_PLUGIN_PATH, then
+// <prefix>/lib/hilsim (the example plug-in's place, installed and in the
+// build tree). Existing directories only, canonical.
+std::vector<std::string> plugin_dirs();
 
 }  // namespace hilsim

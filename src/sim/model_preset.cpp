@@ -1,5 +1,6 @@
 #include "sim/model_preset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -224,6 +225,21 @@ std::unique_ptr<DynamicsModel> make_model(const ConfigNode& root, const std::str
     return construct(root, [&] { return std::make_unique<Rover>(std::move(p)); });
   }
   const CModelConfig c = read_c_model_config(root, base_dir);
+  // a plug-in is code run inside hilsim: only from the directories meant for it
+  const std::vector<std::string> allowed = plugin_dirs();
+  std::error_code ec;
+  const fs::path lib = fs::weakly_canonical(c.library_path, ec);
+  const bool inside = std::any_of(allowed.begin(), allowed.end(), [&](const std::string& d) {
+    const std::string dir = d.back() == '/' ? d : d + "/";
+    return !ec && lib.string().compare(0, dir.size(), dir) == 0;
+  });
+  if (!inside) {
+    std::string list;
+    for (const std::string& d : allowed) list += (list.empty() ? "" : ", ") + d;
+    root["library"].fail("'" + c.library_path + "' is not in a plug-in directory (" + (list.empty() ? "none" : list) +
+                         "): a plug-in is code run inside hilsim; put it there or add its directory to "
+                         "HILSIM_PLUGIN_PATH");
+  }
   try {
     return std::make_unique<CModel>(c.library_path, c.parameters);
   } catch (const CModelError& e) {

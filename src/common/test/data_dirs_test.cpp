@@ -68,5 +68,18 @@ TEST_F(DataDirsTest, UserDirectoriesComeBeforeTheShippedOnes) {
   EXPECT_TRUE(env_path_list("HILSIM_TEST_PATH").empty());
 }
 
+TEST_F(DataDirsTest, PluginDirectoriesAreTheUsersThenThePrefixesExistingAndCanonical) {
+  const std::filesystem::path mine = root_ / "plugins";
+  std::filesystem::create_directories(mine / "sub");
+  const std::string list = (mine / "sub" / "..").string() + ":/no/such/dir";
+  ::setenv("HILSIM_PLUGIN_PATH", list.c_str(), 1);
+  const std::vector<std::string> dirs = plugin_dirs();
+  ASSERT_FALSE(dirs.empty());
+  EXPECT_EQ(dirs[0], std::filesystem::canonical(mine).string()) << "'..' resolved";
+  for (const std::string& d : dirs) EXPECT_NE(d, "/no/such/dir") << "a missing directory is not a plug-in directory";
+  ::unsetenv("HILSIM_PLUGIN_PATH");
+  for (const std::string& d : plugin_dirs()) EXPECT_NE(d, dirs[0]);
+}
+
 }  // namespace
 }  // namespace hilsim

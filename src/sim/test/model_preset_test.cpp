@@ -229,7 +229,39 @@ TEST_F(PresetFiles, NameDefaultsToTheFileName) {
   EXPECT_EQ(load_model(path)->name(), "my_rover");
 }
 
+// the test programs live in build/src/...: the example plug-in's directory is allowed through the variable
+struct PluginPath {
+  explicit PluginPath(const std::string& dir) { setenv("HILSIM_PLUGIN_PATH", dir.c_str(), 1); }
+  ~PluginPath() { unsetenv("HILSIM_PLUGIN_PATH"); }
+};
+
+TEST_F(PresetFiles, ACModelLoadsOnlyFromAPluginDirectory) {
+  // a copy of the example plug-in beside the preset: not a plug-in directory
+  const fs::path copy = fs::path(dir_) / "sneaky.so";
+  fs::copy_file(HILSIM_C_QUADROTOR_SO, copy, fs::copy_options::overwrite_existing);
+  const std::string path = write("sneaky.yaml", "type: c_model\nlibrary: sneaky.so\n");
+  try {
+    load_model(path);
+    FAIL() << "a library outside the plug-in directories was loaded";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("sneaky.yaml:2:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("is not in a plug-in directory"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("HILSIM_PLUGIN_PATH"), std::string::npos) << msg;
+  }
+  // the user says the directory is theirs: it loads
+  const PluginPath allow(dir_.string());
+  EXPECT_EQ(load_model(path)->name(), "c_quadrotor");
+  // a path that climbs out of an allowed directory is still outside
+  const fs::path other = fs::path(dir_) / "sub";
+  fs::create_directories(other);
+  const PluginPath allow_sub(other.string());
+  const std::string climb = write("climb.yaml", "type: c_model\nlibrary: sub/../sneaky.so\n");
+  EXPECT_THROW(load_model(climb), ConfigError);
+}
+
 TEST_F(PresetFiles, CModelPresetLoadsTheLibraryWithParameters) {
+  const PluginPath allow(fs::path(HILSIM_C_QUADROTOR_SO).parent_path().string());
   const std::string path = write("cquad.yaml", std::string("type: c_model\nlibrary: ") + HILSIM_C_QUADROTOR_SO +
                                                    "\nparameters:\n  mass_kg: 1.5\n");
   const auto model = load_model(path);
