@@ -89,6 +89,7 @@ std::function<void()> start_web(hilsim::runtime::FrameworkCore& core, const hils
   if (cmd.web.empty()) return {};
   hilsim::web::WebOptions o = hilsim::web::parse_web_address(cmd.web);
   o.readonly = cmd.web_readonly;
+  o.token = cmd.web_token;
   auto server = std::make_shared<hilsim::web::WebServer>(core, o);
   server->start();
   std::fprintf(stderr, "hilsim: live view at %s%s\n", server->url().c_str(), o.readonly ? " (read-only)" : "");

@@ -63,7 +63,10 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       c.web = value();
     else if (a == "--web-readonly")
       c.web_readonly = true;
-    else if (a.rfind("--", 0) == 0)
+    else if (a == "--web-token") {
+      c.web_token = value();
+      if (c.web_token.size() < 8) throw std::invalid_argument("--web-token: expected at least 8 characters");
+    } else if (a.rfind("--", 0) == 0)
       throw std::invalid_argument("unknown option '" + a + "'");
     else if (c.scenario.empty())
       c.scenario = a;
@@ -72,6 +75,7 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
   }
   if (c.scenario.empty()) throw std::invalid_argument("no scenario file given");
   if (c.web_readonly && c.web.empty()) throw std::invalid_argument("--web-readonly needs --web [ADDR:]PORT");
+  if (!c.web_token.empty() && c.web.empty()) throw std::invalid_argument("--web-token needs --web [ADDR:]PORT");
   return c;
 }
 
@@ -81,7 +85,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
         "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
-        "                  [--web [ADDR:]PORT [--web-readonly]]\n"
+        "                  [--web [ADDR:]PORT [--web-readonly] [--web-token TOKEN]]\n"
         "  --web PORT  serve the live 3D view and control API (loopback unless ADDR is given; docs/web.md)\n"
         "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: "
         "PX4-Autopilot/build/px4_sitl_default),\n"

@@ -16,6 +16,7 @@
 //   --px4-out DIR
 //   --web [ADDR:]PORT  serve the live view (src/web, added by the hilsim program through RunHooks)
 //   --web-readonly     the view's control API refuses commands
+//   --web-token T      control needs T (beyond loopback a random one is made anyway)
 
 #include <functional>
 #include <string>
@@ -33,6 +34,7 @@ struct RunCommand {
   std::string px4_out = "out/px4";  // --px4-out
   std::string web;  // --web ADDR:PORT (empty: no view)
   bool web_readonly = false;
+  std::string web_token;
 };
 
 // What the program adds around a run from layers above runtime (the web

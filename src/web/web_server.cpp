@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -106,7 +107,33 @@ struct WebServer::Impl {
   std::uint64_t clients_total = 0;
   std::shared_ptr<const std::string> latest_state;
 
+  // the token a POST must carry (empty: none), compared in constant time
+  bool authorized(const http::request<http::string_body>& req) const {
+    const std::string& want = options.token;
+    if (want.empty()) return true;
+    std::string got;
+    const auto auth = req.find(http::field::authorization);
+    if (auth != req.end() && auth->value().starts_with("Bearer ")) got = std::string(auth->value().substr(7));
+    const std::string target(req.target());
+    const auto q = target.find("token=");
+    if (got.empty() && q != std::string::npos && q > 0 && (target[q - 1] == '?' || target[q - 1] == '&'))
+      got = target.substr(q + 6,
+                          target.find('&', q) == std::string::npos ? std::string::npos : target.find('&', q) - q - 6);
+    if (got.size() != want.size()) return false;
+    unsigned char diff = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) diff |= static_cast<unsigned char>(got[i] ^ want[i]);
+    return diff == 0;
+  }
+
   Impl(runtime::FrameworkCore& c, const WebOptions& o) : core(c), options(o), view(c), control(c, o.readonly) {
+    const bool loopback = options.address.rfind("127.", 0) == 0 || options.address == "::1";
+    if (!loopback && options.token.empty()) {
+      // beyond loopback control is never open: a random token, printed with the URL
+      std::random_device rd;
+      char hex[33];
+      for (int i = 0; i < 4; ++i) std::snprintf(hex + 8 * i, 9, "%08x", static_cast<unsigned>(rd()));
+      options.token = hex;
+    }
     assets_dir = o.assets_dir;
     if (assets_dir.empty()) {
       const std::vector<std::string> dirs = data_dirs("web");
@@ -362,6 +389,12 @@ struct WebServer::Impl {
       const auto q = target.find('?');
       if (q != std::string::npos) target.resize(q);
       if (req.method() == http::verb::post) {
+        if (!server.authorized(req))
+          return reply(req, 401, "application/json",
+                       json{{"error",
+                             "control needs the server's token (Authorization: Bearer TOKEN or ?token=TOKEN; "
+                             "hilsim printed the view's URL with it)"}}
+                           .dump());
         const ApiResponse r = server.control.post(target, req.body());
         return reply(req, r.status, "application/json", r.body);
       }
@@ -458,7 +491,8 @@ std::uint16_t WebServer::port() const { return impl_->bound_port; }
 
 std::string WebServer::url() const {
   const std::string host = impl_->options.address == "0.0.0.0" ? "127.0.0.1" : impl_->options.address;
-  return "http://" + host + ":" + std::to_string(impl_->bound_port) + "/";
+  const std::string& token = impl_->options.token;
+  return "http://" + host + ":" + std::to_string(impl_->bound_port) + "/" + (token.empty() ? "" : "?token=" + token);
 }
 
 }  // namespace hilsim::web

@@ -38,6 +38,10 @@ struct WebOptions {
   std::string address = "127.0.0.1";  // loopback unless given
   std::uint16_t port = 8080;  // 0: the OS picks one (tests)
   bool readonly = false;  // --web-readonly: the control API answers 403
+  // control (POST) needs this token (Authorization: Bearer TOKEN, or ?token=):
+  // bound beyond loopback with none given, the server makes a random one
+  // (url() carries it); on loopback none is needed unless given (--web-token)
+  std::string token;
   std::string assets_dir;  // empty: <data dir>/web
   double state_hz = 30;
   double camera_hz = 5;

@@ -27,12 +27,14 @@ struct Reply {
 };
 
 // a plain HTTP/1.1 client (Beast's, not the server's code)
-Reply request(std::uint16_t port, http::verb verb, const std::string& target, const std::string& body = "") {
+Reply request(std::uint16_t port, http::verb verb, const std::string& target, const std::string& body = "",
+              const std::string& bearer = "") {
   asio::io_context io;
   beast::tcp_stream stream(io);
   stream.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
   http::request<http::string_body> req{verb, target, 11};
   req.set(http::field::host, "127.0.0.1");
+  if (!bearer.empty()) req.set(http::field::authorization, "Bearer " + bearer);
   if (verb == http::verb::post) {
     req.set(http::field::content_type, "application/json");
     req.body() = body;
@@ -52,6 +54,50 @@ TEST(WebServer, ParsesTheWebAddress) {
   EXPECT_THROW(parse_web_address("localhost:80a"), std::invalid_argument);
   EXPECT_THROW(parse_web_address("example.org:80"), std::invalid_argument);
   EXPECT_THROW(parse_web_address("70000"), std::invalid_argument);
+}
+
+TEST(WebServer, ControlNeedsTheTokenWhenThereIsOne) {
+  RunningCore rc;
+  {
+    // bound beyond loopback (all interfaces; this test talks to it on 127.0.0.1) and no token given
+    WebOptions o;
+    o.address = "0.0.0.0";
+    o.port = 0;
+    WebServer server(*rc.core, o);
+    server.start();
+    const std::string url = server.url();
+    const auto at = url.find("?token=");
+    ASSERT_NE(at, std::string::npos) << "the URL carries the token it made: " << url;
+    const std::string token = url.substr(at + 7);
+    EXPECT_EQ(token.size(), 32u);
+    const std::string gps = R"({"vehicle": 0, "fault": "gps_loss"})";
+    const Reply none = request(server.port(), http::verb::post, "/api/fault", gps);
+    EXPECT_EQ(none.status, 401);
+    EXPECT_NE(json::parse(none.body)["error"].get<std::string>().find("token"), std::string::npos);
+    EXPECT_EQ(request(server.port(), http::verb::post, "/api/fault", gps, "wrong-token-xxxxxxxxxxxxxxxxxxxxx").status,
+              401);
+    EXPECT_FALSE(rc.alpha().control().gps_lost.load()) << "nothing done without the token";
+    EXPECT_EQ(request(server.port(), http::verb::get, "/api/scene").status, 200) << "looking needs no token";
+    EXPECT_EQ(request(server.port(), http::verb::post, "/api/fault", gps, token).status, 200);
+    EXPECT_TRUE(rc.alpha().control().gps_lost.load());
+    EXPECT_EQ(
+        request(server.port(), http::verb::post, "/api/fault?token=" + token, R"({"vehicle": 0, "fault": "clear"})")
+            .status,
+        200)
+        << "or in the query";
+    server.stop();
+  }
+  {
+    // loopback: open unless a token is given
+    WebOptions o;
+    o.port = 0;
+    o.token = "s3cret-token";
+    WebServer server(*rc.core, o);
+    server.start();
+    EXPECT_NE(server.url().find("?token=s3cret-token"), std::string::npos);
+    EXPECT_EQ(request(server.port(), http::verb::post, "/api/sim", R"({"action": "speed", "speed": 2})").status, 401);
+    server.stop();
+  }
 }
 
 TEST(WebServer, ServesScenePageStateAndTheControlApi) {

@@ -103,7 +103,10 @@ function toast(text, bad) {
 
 async function post(path, body) {
   try {
-    const r = await fetch(path, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+    // a server bound beyond loopback hands out the view's URL with its control token
+    const headers = { 'Content-Type': 'application/json' };
+    if (params.get('token')) headers.Authorization = `Bearer ${params.get('token')}`;
+    const r = await fetch(path, { method: 'POST', headers, body: JSON.stringify(body) });
     const j = await r.json();
     if (!r.ok) toast(j.error || r.statusText, true);
     else if (j.message) toast(j.message);
