@@ -212,7 +212,8 @@ def plot_cameras(runs, outdir, plt):
     for key, title, fname in (("L_image", "L_image: sim step -> frame published (paper Fig. 20)", "limage_camera.png"),
                               ("T_image", "T_image: the image stream's inter-frame time (paper Fig. 21)",
                                "timage_camera.png")):
-        data = [(f"{w}x{h}", v) for (w, h), v in by_size(runs, key).items() if v]
+        # one camera per run: another camera on the same render thread is another experiment
+        data = [(f"{w}x{h}", v) for (w, h), v in by_size(runs, key, True).items() if v]
         if data:
             written.append(histograms(plt, data, title, os.path.join(outdir, fname), 100, 0.995))
     # Fig. 24: the trend with the image size; L_impact from the runs with a camera of that size
