@@ -29,6 +29,14 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   set_tests_properties(mission.obstacles_world_three_vehicles world.mission_into_a_wall_is_logged
                        mission.obstacles_world_three_vehicles_remote world.mission_into_a_wall_is_logged_remote
                        PROPERTIES LABELS "mission;world" TIMEOUT 200)
+  # the scenario's faults: list: GPS loss / jamming on one of two vehicles at sim 30 s, its
+  # failsafe lands and disarms it, the other flies on (scripts/fault_test.sh)
+  add_test(NAME faults.gps_loss_lands_one_vehicle_only
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault_test.sh ${PROJECT_BINARY_DIR} 24800 24810 "fault: gps_loss")
+  add_test(NAME faults.gps_jamming_lands_one_vehicle_only
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/fault_test.sh ${PROJECT_BINARY_DIR} 24802 24815 "fault: gps_jamming")
+  set_tests_properties(faults.gps_loss_lands_one_vehicle_only faults.gps_jamming_lands_one_vehicle_only
+                       PROPERTIES LABELS "faults;mission" TIMEOUT 200)
 endif()
 
 # the paper's case study end to end (scripts/demo.sh, the README's main

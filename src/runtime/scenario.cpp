@@ -162,7 +162,7 @@ int default_link_port(LinkKind kind, int instance) {
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
   const ConfigNode root = ConfigNode::load_string(yaml_text, source_name);
   if (!root.is_map()) root.fail("a scenario file must be a YAML map with 'scenario' and 'vehicles'");
-  root.expect_keys({"scenario", "environment", "vehicles", "ground_stations", "endpoints", "world"});
+  root.expect_keys({"scenario", "environment", "vehicles", "ground_stations", "endpoints", "world", "faults"});
 
   Scenario sc;
   sc.file = source_name;
@@ -252,6 +252,25 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       sc.vehicles.push_back(std::move(vc));
     }
     next_instance = first_instance + count;
+  }
+
+  // faults: each names its vehicle (or `all`); with one vehicle the name may be left out
+  const ConfigNode faults = root["faults"];
+  if (faults.defined() && !faults.is_sequence()) faults.fail("expected a list of faults");
+  for (std::size_t i = 0; faults.defined() && i < faults.size(); ++i) {
+    const ConfigNode f = faults[i];
+    const FaultSpec spec = parse_fault(f, true, 0, 0);
+    if (!f.has("vehicle") && sc.vehicles.size() > 1)
+      f.fail("which vehicle? add 'vehicle: NAME' (or 'vehicle: all'): the scenario has " +
+             std::to_string(sc.vehicles.size()));
+    const std::string target = f.get_string("vehicle", sc.vehicles.front().name);
+    bool found = false;
+    for (VehicleConfig& vc : sc.vehicles)
+      if (target == "all" || vc.name == target) {
+        vc.faults.push_back(spec);
+        found = true;
+      }
+    if (!found) f["vehicle"].fail("no vehicle named '" + target + "' in this scenario");
   }
   return sc;
 }

@@ -17,6 +17,7 @@
 
 #include "common/config.h"
 #include "render/camera_model.h"
+#include "runtime/fault_schedule.h"
 #include "world/world_config.h"
 
 namespace hilsim::runtime {
@@ -72,6 +73,7 @@ struct VehicleConfig {
   ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
   std::vector<render::CameraConfig> cameras;  // render/camera_model.h (needs a world)
   std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
+  std::vector<FaultSpec> faults;  // the scenario's `faults:` for this vehicle (runtime/fault_schedule.h)
 };
 
 struct Scenario {

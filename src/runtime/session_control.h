@@ -13,7 +13,9 @@
 //                  stops), sensor white noise times noise_scale, link cut
 //                  (nothing sent or read on the autopilot link until the
 //                  wall-clock time), a wind gust (request with a sequence
-//                  number, applied once at the session's sim time)
+//                  number, applied once at the session's sim time);
+//                  fault_requests: the rest of the scenario's fault kinds,
+//                  on the session's sim clock
 //
 // ViewSample: the session's newest state for viewers, published after every
 // exchange through a SeqLock (one writer, any readers).
@@ -21,7 +23,9 @@
 #include <atomic>
 #include <cstdint>
 
+#include "common/spsc_queue.h"
 #include "common/time.h"
+#include "runtime/fault_schedule.h"
 
 namespace hilsim::runtime {
 
@@ -36,6 +40,11 @@ struct SessionControl {
   // gust: fields first, then the sequence number (release) that makes it new
   std::atomic<float> gust_n{0}, gust_e{0}, gust_d{0}, gust_duration_s{2.0f};
   std::atomic<std::uint32_t> gust_seq{0};
+  // any fault of runtime/fault_schedule.h, started at its at_s (< 0: the
+  // session's sim time when it takes it); one producer (the control API)
+  SpscQueue<FaultSpec> fault_requests{16};
+  // a new value ends every active fault, scheduled or requested
+  std::atomic<std::uint32_t> clear_faults_seq{0};
 
   void request_gust(float n_m_s, float e_m_s, float d_m_s, float duration_s) {
     gust_n.store(n_m_s, std::memory_order_relaxed);

@@ -63,6 +63,13 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
       lockstep_(lockstep_config(config, exchange_period_ns_)),
       world_messages_(static_cast<std::uint8_t>(config.sysid)) {
   if (options.timing_rows > 0) impacts_.reserve(4096);
+  const int motors = vehicle_->model().actuator_count();
+  for (const FaultSpec& f : config.faults)
+    if ((f.kind == FaultKind::kMotorFailure || f.kind == FaultKind::kThrustLoss) && f.motor >= motors)
+      throw std::invalid_argument("vehicle '" + config.name + "': fault " + to_string(f.kind) + " at " +
+                                  std::to_string(f.at_s) + " s names motor " + std::to_string(f.motor + 1) +
+                                  ", but its model has " + std::to_string(motors));
+  faults_ = FaultSchedule(config.faults);
   control_.speed.store(options_.speed);
   applied_speed_ = options_.speed;
   publish_view(0);  // viewers see the vehicle where it starts, before its first exchange
@@ -220,7 +227,12 @@ void VehicleSession::on_autopilot_mavlink(const mavlink::Frame& f, TimeNs rx_ns)
   if (router_link_.post(f, rx_ns)) ++stats_.to_router;
 }
 
-void VehicleSession::on_autopilot_restart() { vehicle_->reset(); }
+void VehicleSession::on_autopilot_restart() {
+  vehicle_->reset();
+  // the reset repaired the model: its faults are put back at the next exchange
+  applied_motors_ = 0;
+  faults_reapply_ = true;
+}
 
 void VehicleSession::on_actuators(const ActuatorCommand& cmd, TimeNs rx_ns) {
   ++stats_.actuators;
@@ -301,9 +313,39 @@ TimeNs VehicleSession::quiet_until_ns() const {
 
 void VehicleSession::apply_controls() {
   // a link cut that has run out is cleared, so the send paths stop reading the clock for it
-  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed); until > 0 && !link_cut(now_ns()))
+  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed);
+      until > 0 && control_.link_cut_until_ns.load(std::memory_order_relaxed) <= now_ns())
     control_.link_cut_until_ns.compare_exchange_strong(until, 0, std::memory_order_relaxed);
-  const std::uint32_t motors = control_.failed_motors.load(std::memory_order_relaxed);
+  // faults on the sim clock: asked for at run time (start now unless they say when), then the schedule
+  const TimeNs t_sim = vehicle_->time_ns();
+  if (const std::uint32_t clear = control_.clear_faults_seq.load(std::memory_order_acquire);
+      clear != applied_clear_seq_) {
+    applied_clear_seq_ = clear;
+    faults_.clear_active(ns_to_s(t_sim));
+    faults_reapply_ = true;
+  }
+  FaultSpec request;
+  while (control_.fault_requests.try_pop(request)) {
+    if (request.at_s < 0) request.at_s = ns_to_s(t_sim);
+    faults_.add(request);
+  }
+  const bool faults_changed = faults_.advance(t_sim, [&](const FaultSpec& f, bool started) {
+    if (started) {
+      ++stats_.faults_started;
+      if (f.kind == FaultKind::kWindGust) vehicle_->command_gust(t_sim, f.vector, f.duration_s);
+    }
+    log("fault: %s %s at sim t=%.3f s", to_string(f.kind), started ? "begins" : "ends", ns_to_s(t_sim));
+  });
+  const FaultState& fs = faults_.state();
+  if (faults_changed || faults_reapply_) {
+    faults_reapply_ = false;
+    vehicle_->set_sensor_faults(fs.sensors);
+    vehicle_->set_wind_shift(fs.wind_shift_ned_m_s);
+    const int n = std::min<int>(vehicle_->model().actuator_count(), static_cast<int>(fs.thrust_scale.size()));
+    for (int i = 0; i < n; ++i) vehicle_->set_actuator_efficiency(i, fs.thrust_scale[static_cast<std::size_t>(i)]);
+    faults_cut_ = fs.link_cut;
+  }
+  const std::uint32_t motors = control_.failed_motors.load(std::memory_order_relaxed) | fs.failed_motors;
   if (motors != applied_motors_) {
     for (int i = 0; i < 32; ++i)
       if (((motors ^ applied_motors_) >> i) & 1u) {
@@ -312,7 +354,7 @@ void VehicleSession::apply_controls() {
       }
     applied_motors_ = motors;
   }
-  const float noise = control_.noise_scale.load(std::memory_order_relaxed);
+  const float noise = control_.noise_scale.load(std::memory_order_relaxed) * static_cast<float>(fs.noise_scale);
   if (noise != applied_noise_) {
     vehicle_->set_sensor_noise_scale(noise);
     applied_noise_ = noise;
@@ -394,12 +436,12 @@ void VehicleSession::exchange(double frame_dt_s) {
   const TimeNs t1 = now_ns();
   x.time_usec = static_cast<std::uint64_t>(vehicle_->time_ns() / kNsPerUs);
   x.unix_time_us = options_.start_unix_us + x.time_usec;
-  if (x.gps && control_.gps_lost.load(std::memory_order_relaxed)) {
+  if (x.gps && (faults_.state().gps_lost || control_.gps_lost.load(std::memory_order_relaxed))) {
     x.gps = false;
     ++stats_.gps_dropped;
   }
   if (link_) {
-    if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(t1))
+    if (faults_cut_ || (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(t1)))
       ++stats_.cut_frames;
     else
       stats_.send_failures += static_cast<std::uint64_t>(link_->send_sensors(x));
@@ -682,7 +724,7 @@ void VehicleSession::step_cameras(const sim::RigidBodyState& st) {
 }
 
 void VehicleSession::send_to_autopilot(const mavlink::Frame& f) {
-  if (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(now_ns())) {
+  if (link_cut_now()) {
     ++stats_.cut_frames;
     return;
   }
@@ -694,7 +736,7 @@ void VehicleSession::drain_from_router() {
   // HIL frames (sensors) always find room; the rest waits in the QueueLink
   constexpr std::size_t kRouterBacklogFrames = 32;
   // a cut link: frames wait in the QueueLink until it is back
-  const bool cut = control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(now_ns());
+  const bool cut = link_cut_now();
   while (const mavlink::Frame* f = router_link_.peek_outgoing()) {
     // commands to the vehicle's cameras are answered here, not passed to the autopilot
     if (camera_mavlink_ &&

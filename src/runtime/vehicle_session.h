@@ -91,6 +91,7 @@ struct SessionStats {
   // faults and controls (runtime/session_control.h)
   RelaxedCounter gps_dropped;  // HIL_GPS not sent while the GPS is lost
   RelaxedCounter cut_frames;  // frames not sent or not read while the link is cut
+  RelaxedCounter faults_started;  // scheduled or requested faults that began (runtime/fault_schedule.h)
   RelaxedCounter paused_holds;  // autopilot answers held by a pause
 };
 
@@ -220,7 +221,17 @@ class VehicleSession final : private AutopilotLinkListener {
   SessionControl control_;
   SeqLock<ViewSample> view_;
   void apply_controls();
-  bool link_cut(TimeNs now_ns) const { return control_.link_cut_until_ns.load(std::memory_order_relaxed) > now_ns; }
+  bool link_cut(TimeNs now_ns) const {
+    return faults_cut_ || control_.link_cut_until_ns.load(std::memory_order_relaxed) > now_ns;
+  }
+  // the same, reading the clock only while a timed cut is set
+  bool link_cut_now() const {
+    return faults_cut_ || (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(now_ns()));
+  }
+  // the scenario's faults and those asked for at run time, on the sim clock
+  FaultSchedule faults_;
+  bool faults_cut_ = false;  // a scheduled link cut holds
+  bool faults_reapply_ = false;  // the model was reset: put its faults back
   // lockstep: step now, or hold the answer while paused (polled every 10 ms)
   void step_or_hold();
   bool held_by_pause() const;
@@ -229,6 +240,7 @@ class VehicleSession final : private AutopilotLinkListener {
   bool tick_held_ = false;  // between prepare_tick() and commit_tick()
   double applied_speed_ = 0;
   std::uint32_t applied_motors_ = 0;
+  std::uint32_t applied_clear_seq_ = 0;
   float applied_noise_ = 1.0f;
   std::uint32_t applied_gust_seq_ = 0;
   TimeNs last_sns_tx_ns_ = 0;

@@ -55,6 +55,13 @@ class DynamicsModel {
     (void)channel, (void)failed;
     return false;
   }
+  // fault injection: actuator `channel` gives `thrust_scale` (0..1) of its
+  // thrust from now on (a chipped prop, a weak motor; 1: healthy); false when
+  // the model has no such fault (the default)
+  virtual bool set_actuator_efficiency(int channel, double thrust_scale) {
+    (void)channel, (void)thrust_scale;
+    return false;
+  }
   // distance from the body origin down to the lowest ground contact point
   // with the vehicle level: spawn at z = ground_z - ground_clearance_m() to
   // start resting on the ground

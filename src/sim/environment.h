@@ -75,6 +75,8 @@ class Environment {
   // the wind at the last sampled time
   Vec3 wind_ned_m_s() const { return wind_.wind_ned_m_s(); }
   const WindModel& wind() const { return wind_; }
+  // fault injection: see WindModel::set_wind_shift
+  void set_wind_shift(const Vec3& shift_ned_m_s) { wind_.set_wind_shift(shift_ned_m_s); }
   // fault injection and scripts: see WindModel::command_gust
   void command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s) {
     wind_.command_gust(start_ns, peak_ned_m_s, duration_s);

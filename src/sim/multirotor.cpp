@@ -166,8 +166,15 @@ bool Multirotor::set_actuator_failed(int channel, bool failed) {
   return true;
 }
 
+bool Multirotor::set_actuator_efficiency(int channel, double thrust_scale) {
+  if (channel < 0 || channel >= rotor_count_ || !(thrust_scale >= 0.0 && thrust_scale <= 1.0)) return false;
+  speed_factor_[static_cast<std::size_t>(channel)] = std::sqrt(thrust_scale);
+  return true;
+}
+
 void Multirotor::reset(const RigidBodyState& initial) {
   failed_rotors_ = 0;
+  speed_factor_.fill(1.0);
   state_ = MultirotorState{};
   state_.body = initial;
   state_.body.q_ned_body.normalize();
@@ -217,7 +224,9 @@ void Multirotor::step(const ActuatorInput& input, const EnvironmentSample& env, 
   for (int i = 0; i < rotor_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     omega_cmd[k] =
-        (failed_rotors_ >> i) & 1u ? 0.0 : speed_scale * commanded_omega_rad_s(input.controls[k], input.armed);
+        (failed_rotors_ >> i) & 1u
+            ? 0.0
+            : speed_scale * speed_factor_[k] * commanded_omega_rad_s(input.controls[k], input.armed);
   }
   const Vec3 v_start_ned_m_s = state_.body.v_ned_m_s;
 

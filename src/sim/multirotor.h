@@ -135,6 +135,9 @@ class Multirotor final : public DynamicsModel {
   // a failed rotor stops at once and gives no thrust or torque (cleared by reset())
   bool set_actuator_failed(int channel, bool failed) override;
   bool rotor_failed(int channel) const { return (failed_rotors_ >> channel) & 1u; }
+  // a weak rotor: its speed command times sqrt(scale), so thrust and drag
+  // torque are `scale` of a healthy one's (cleared by reset())
+  bool set_actuator_efficiency(int channel, double thrust_scale) override;
 
   const MultirotorParams& params() const { return params_; }
   const MultirotorState& state() const { return state_; }
@@ -161,6 +164,7 @@ class Multirotor final : public DynamicsModel {
 
   MultirotorParams params_;
   std::uint32_t failed_rotors_ = 0;  // bit i: rotor i broken
+  std::array<double, MultirotorParams::kMaxRotors> speed_factor_{};  // sqrt of each rotor's thrust scale
   RigidBody body_;
   GroundContact contact_;
   int rotor_count_ = 0;

@@ -35,12 +35,27 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
     out_.imu = imu_->sample();
     out_.updated |= f::kImu;
   }
+  if (out_.updated & f::kImu) {
+    out_.imu.accel_frd_m_s2 += faults_.accel_bias_frd_m_s2;
+    out_.imu.gyro_frd_rad_s += faults_.gyro_bias_frd_rad_s;
+  }
   if (mag_ && mag_->due(step_index)) {
-    out_.mag = mag_->measure(t_ns, s.q_ned_body, env.magnetic_field_ned_gauss(s.p_ned_m));
+    // a stuck sensor still reports, at its rate, the same value
+    if (faults_.mag_stuck)
+      out_.mag.t_ns = t_ns;
+    else
+      out_.mag = mag_->measure(t_ns, s.q_ned_body, env.magnetic_field_ned_gauss(s.p_ned_m));
     out_.updated |= f::kMag;
   }
   if (baro_ && baro_->due(step_index)) {
-    out_.baro = baro_->measure(t_ns, env.altitude_msl_m(s.p_ned_m));
+    if (faults_.baro_drift_m_s != 0.0) {
+      if (baro_drift_from_ns_ < 0) baro_drift_from_ns_ = t_ns;
+      baro_offset_m_ = baro_base_m_ + faults_.baro_drift_m_s * ns_to_s(t_ns - baro_drift_from_ns_);
+    }
+    if (faults_.baro_stuck)
+      out_.baro.t_ns = t_ns;
+    else
+      out_.baro = baro_->measure(t_ns, env.altitude_msl_m(s.p_ned_m) + baro_offset_m_);
     out_.updated |= f::kBaro;
   }
   if (airspeed_ && airspeed_->due(step_index)) {
@@ -50,15 +65,23 @@ void SensorSuite::update(std::uint64_t step_index, TimeNs t_ns, const KinematicS
     out_.updated |= f::kAirspeed;
   }
   if (gps_ && gps_->due(step_index)) {
-    out_.gps = gps_->measure(t_ns, s.p_ned_m, s.v_ned_m_s, env.geodesy());
+    out_.gps = gps_->measure(t_ns, s.p_ned_m + faults_.gps_offset_ned_m, s.v_ned_m_s, env.geodesy());
+    if (faults_.gps_jamming) {
+      out_.gps.fix_type = 1;
+      out_.gps.satellites_visible = 2;
+      out_.gps.eph_m = 100.0;
+      out_.gps.epv_m = 100.0;
+    }
     out_.gps_updated = true;
   }
   if (range_ && range_->due(step_index)) {
     out_.range = range_->measure(t_ns, s, world);
+    if (faults_.range_dropout) out_.range.valid = false;
     out_.range_updated = true;
   }
   if (flow_ && flow_->due(step_index)) {
     out_.optical_flow = flow_->measure(t_ns, s, world);
+    if (faults_.flow_dropout) out_.optical_flow.quality = 0;
     out_.optical_flow_updated = true;
   }
 }
@@ -67,7 +90,19 @@ void SensorSuite::set_noise_scale(double scale) {
   if (imu_) imu_->set_noise_scale(scale);
   if (mag_) mag_->set_noise_scale(scale);
   if (baro_) baro_->set_noise_scale(scale);
-  if (gps_) gps_->set_noise_scale(scale);
+  gps_noise_scale_ = scale;
+  if (gps_) gps_->set_noise_scale(faults_.gps_jamming ? 100.0 * scale : scale);
+}
+
+void SensorSuite::set_faults(const SensorFaults& faults) {
+  if (faults.baro_drift_m_s != faults_.baro_drift_m_s) {
+    // a new rate walks on from where the old one left the offset; none: back to the truth
+    if (faults.baro_drift_m_s == 0.0) baro_offset_m_ = 0.0;
+    baro_base_m_ = baro_offset_m_;
+    baro_drift_from_ns_ = -1;
+  }
+  faults_ = faults;
+  if (gps_) gps_->set_noise_scale(faults_.gps_jamming ? 100.0 * gps_noise_scale_ : gps_noise_scale_);
 }
 
 }  // namespace hilsim::sim

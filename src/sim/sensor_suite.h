@@ -28,6 +28,7 @@
 #include "sim/magnetometer.h"
 #include "sim/optical_flow.h"
 #include "sim/rangefinder.h"
+#include "sim/sensor_faults.h"
 #include "sim/vehicle_state.h"
 #include "sim/world_query.h"
 
@@ -108,6 +109,10 @@ class SensorSuite {
   // fault injection: the white noise of the IMU, magnetometer, barometer and
   // GPS times `scale` (1: as configured; biases and the GPS wander unchanged)
   void set_noise_scale(double scale);
+  // fault injection: what the failing sensors do from the next update on
+  // (sim/sensor_faults.h); a baro drift counts from the update after it is set
+  void set_faults(const SensorFaults& faults);
+  const SensorFaults& faults() const { return faults_; }
 
  private:
   SensorSuiteConfig config_;
@@ -119,6 +124,11 @@ class SensorSuite {
   std::optional<Rangefinder> range_;
   std::optional<OpticalFlow> flow_;
   SensorOutputs out_;
+  SensorFaults faults_;
+  double baro_offset_m_ = 0.0;  // the drift so far
+  double baro_base_m_ = 0.0;  // the offset when the current rate was set
+  TimeNs baro_drift_from_ns_ = -1;  // -1: from the next baro update
+  double gps_noise_scale_ = 1.0;  // set_noise_scale's, before jamming
 };
 
 }  // namespace hilsim::sim

@@ -46,6 +46,13 @@ class Vehicle {
   void reset();
   // fault injection (DynamicsModel::set_actuator_failed); false when the model has none
   bool set_actuator_failed(int channel, bool failed) { return model_->set_actuator_failed(channel, failed); }
+  // fault injection (DynamicsModel::set_actuator_efficiency); false when the model has none
+  bool set_actuator_efficiency(int channel, double thrust_scale) {
+    return model_->set_actuator_efficiency(channel, thrust_scale);
+  }
+  // fault injection: SensorSuite::set_faults, Environment::set_wind_shift
+  void set_sensor_faults(const SensorFaults& faults) { sensors_.set_faults(faults); }
+  void set_wind_shift(const Vec3& shift_ned_m_s) { environment_.set_wind_shift(shift_ned_m_s); }
   // fault injection: SensorSuite::set_noise_scale, Environment::command_gust
   void set_sensor_noise_scale(double scale) { sensors_.set_noise_scale(scale); }
   void command_gust(TimeNs start_ns, const Vec3& peak_ned_m_s, double duration_s) {

@@ -72,7 +72,13 @@ class WindModel {
   // steps gusts and turbulence to t_ns; height above ground sets the Dryden scales
   void advance(TimeNs t_ns, double height_agl_m);
 
-  Vec3 wind_ned_m_s() const { return config_.mean_ned_m_s + gust_ned_m_s_ + commanded_ned_m_s_ + turbulence_ned_m_s_; }
+  Vec3 wind_ned_m_s() const {
+    return config_.mean_ned_m_s + shift_ned_m_s_ + gust_ned_m_s_ + commanded_ned_m_s_ + turbulence_ned_m_s_;
+  }
+  // a step in the steady wind (fault injection: wind shear, a front coming
+  // through) added to the configured mean from now on; zero: none
+  void set_wind_shift(const Vec3& shift_ned_m_s) { shift_ned_m_s_ = shift_ned_m_s; }
+  const Vec3& wind_shift_ned_m_s() const { return shift_ned_m_s_; }
   // one 1-cosine gust on request (fault injection, scripts): peak `peak_ned_m_s`
   // at mid-gust, from sim time `start_ns` for `duration_s`; on top of the
   // random gusts, whether those are enabled or not; a new one replaces it
@@ -113,6 +119,7 @@ class WindModel {
   double commanded_duration_s_ = 0.0;
   Vec3 commanded_peak_ned_m_s_ = Vec3::Zero();
   Vec3 commanded_ned_m_s_ = Vec3::Zero();
+  Vec3 shift_ned_m_s_ = Vec3::Zero();
 
   // turbulence
   double reference_speed_m_s_ = 1.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "common/config.h"
 #include "io/clock.h"
 #include "math/rotation.h"
 
@@ -164,10 +165,24 @@ ApiResponse ControlApi::post(const std::string& target, const std::string& body)
       c.failed_motors.store(0);
       c.noise_scale.store(1.0f);
       c.link_cut_until_ns.store(0);
+      c.clear_faults_seq.fetch_add(1, std::memory_order_release);
       return ok(s->name() + ": faults cleared");
     }
-    return fail(400,
-                "unknown fault '" + fault + "': gps_loss, motor_failure, wind_gust, sensor_noise, link_cut or clear");
+    // every other kind as a scenario's `faults:` entry says it (JSON is YAML),
+    // on the session's sim clock: from now (or `at`) for `for` seconds
+    json entry = j;
+    entry.erase("on");
+    runtime::FaultSpec spec;
+    try {
+      const ConfigNode node = ConfigNode::load_string(entry.dump(), "request");
+      spec = runtime::parse_fault(node, false, -1.0, s->vehicle().model().actuator_count());
+    } catch (const ConfigError& e) {
+      return fail(400, std::string(e.what()) + " (faults: gps_loss, motor_failure, wind_gust, sensor_noise, " +
+                           "link_cut, clear and " + runtime::fault_kind_names() + ")");
+    }
+    if (!c.fault_requests.push(spec)) return fail(503, s->name() + ": too many fault requests waiting; try again");
+    return ok(s->name() + ": " + runtime::to_string(spec.kind) +
+              (spec.duration_s > 0 ? " for " + json(spec.duration_s).dump() + " s" : " until cleared"));
   }
 
   if (target == "/api/drive") {

@@ -236,6 +236,29 @@ TEST(FlightTest, GyroBiasStepInFlightKeepsThePosition) {
   EXPECT_LT((bg - h.gyro_fault_rad_s).norm(), 0.01);
 }
 
+// A weak rotor in flight (70 % of its thrust: a chipped prop): the attitude
+// loop trims it out, the hover throttle rises, and the hold stays.
+TEST(FlightTest, WeakRotorInFlightKeepsTheHold) {
+  FlightHarnessOptions o = windy(23);
+  o.gps_wander = false;
+  FlightHarness h(o);
+  takeoff_to(h, 10.0);
+  h.run_for(3.0);
+  ASSERT_TRUE(h.vehicle().set_actuator_efficiency(0, 0.7));
+  const Vec3 hold = h.truth_p();
+  double max_error = 0.0, max_tilt_deg = 0.0;
+  for (double end = h.t_s() + 20.0; h.t_s() < end;) {
+    h.step();
+    max_error = std::max(max_error, (h.truth_p() - hold).norm());
+    const Vec3 up = h.vehicle().truth().state.q_ned_body * Vec3(0, 0, -1);
+    max_tilt_deg = std::max(max_tilt_deg, std::acos(std::clamp(-up.z(), -1.0, 1.0)) / kDegToRad);
+  }
+  std::printf("[weak rotor] max 3D error %.2f m over 20 s, max tilt %.1f deg\n", max_error, max_tilt_deg);
+  EXPECT_EQ(h.status().mode, FlightMode::kHold);
+  EXPECT_LT(max_error, 2.0);
+  EXPECT_LT(max_tilt_deg, 20.0);
+}
+
 // GPS lost in flight: the failsafe lands without a position, and the landing
 // is still detected and the vehicle disarms.
 TEST(FlightTest, GpsLossInFlightLandsAndDisarms) {

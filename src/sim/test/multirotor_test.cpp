@@ -313,5 +313,27 @@ TEST(Multirotor, AFailedRotorStopsAndStaysStoppedUntilReset) {
   EXPECT_FALSE(m.rotor_failed(1));
 }
 
+TEST(Multirotor, AWeakRotorGivesItsShareOfThrust) {
+  Multirotor m(
+      read_multirotor_params(hilsim::ConfigNode::load_file(find_model_preset("x500", default_model_search_path()))));
+  RigidBodyState x;
+  x.p_ned_m = Vec3(0, 0, -10);
+  m.reset(x);
+  ActuatorInput u;
+  u.armed = true;
+  for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+  EXPECT_FALSE(m.set_actuator_efficiency(4, 0.5)) << "an x500 has four rotors";
+  EXPECT_FALSE(m.set_actuator_efficiency(0, 1.5));
+  EXPECT_TRUE(m.set_actuator_efficiency(2, 0.64));
+  for (int k = 0; k < 200; ++k) m.step(u, EnvironmentSample{}, {}, 0.004);
+  const auto& w = m.state().rotor_omega_rad_s;
+  // thrust ~ omega^2: 64 % of the thrust is 80 % of the speed
+  EXPECT_NEAR(w[2] / w[0], 0.8, 1e-3);
+  EXPECT_NEAR(w[1] / w[0], 1.0, 1e-9);
+  m.reset(x);
+  for (int k = 0; k < 200; ++k) m.step(u, EnvironmentSample{}, {}, 0.004);
+  EXPECT_NEAR(m.state().rotor_omega_rad_s[2] / m.state().rotor_omega_rad_s[0], 1.0, 1e-9) << "reset repairs it";
+}
+
 }  // namespace
 }  // namespace hilsim::sim

@@ -221,5 +221,111 @@ TEST(SensorSuite, NoiseScaleMultipliesTheWhiteNoise) {
   EXPECT_GT(p10 / p1, 6.0);
 }
 
+// A faulty sensor, step by step against a healthy twin with the same seed.
+struct Twins {
+  Environment env{EnvironmentConfig{}};
+  SensorSuite healthy{all_sensors(250.0, 9)};
+  SensorSuite faulty{all_sensors(250.0, 9)};
+  int step = 0;
+  void run(int steps) {
+    for (int i = 0; i < steps; ++i, ++step) {
+      const KinematicSample k = moving(step, 0.004);
+      const TimeNs t = step * 4 * kNsPerMs;
+      const EnvironmentSample es = env.sample(k.state.p_ned_m, t);
+      healthy.update(step, t, k, env, es);
+      faulty.update(step, t, k, env, es);
+    }
+  }
+};
+
+TEST(SensorSuite, FaultsChangeOnlyTheFailingSensor) {
+  Twins w;
+  w.run(250);
+  SensorFaults f;
+  f.accel_bias_frd_m_s2 = Vec3(0.5, 0, 0);
+  f.gyro_bias_frd_rad_s = Vec3(0, 0, 0.02);
+  f.range_dropout = true;
+  f.flow_dropout = true;
+  w.faulty.set_faults(f);
+  EXPECT_TRUE(w.faulty.faults().any());
+  w.run(250);  // 1 s
+  const SensorOutputs& a = w.healthy.outputs();
+  const SensorOutputs& b = w.faulty.outputs();
+  EXPECT_NEAR((b.imu.accel_frd_m_s2 - a.imu.accel_frd_m_s2).x(), 0.5, 1e-9);
+  EXPECT_NEAR((b.imu.gyro_frd_rad_s - a.imu.gyro_frd_rad_s).z(), 0.02, 1e-9);
+  EXPECT_TRUE(a.range.valid);
+  EXPECT_FALSE(b.range.valid);
+  EXPECT_GT(a.optical_flow.quality, 0);
+  EXPECT_EQ(b.optical_flow.quality, 0);
+  // the others untouched
+  EXPECT_EQ(a.baro.pressure_hpa, b.baro.pressure_hpa);
+  EXPECT_EQ(a.gps.lat_deg, b.gps.lat_deg);
+  EXPECT_EQ(a.mag.field_frd_gauss, b.mag.field_frd_gauss);
+  // cleared: back to the twin's readings
+  w.faulty.set_faults({});
+  w.run(25);
+  EXPECT_EQ(w.healthy.outputs().imu.accel_frd_m_s2, w.faulty.outputs().imu.accel_frd_m_s2);
+  EXPECT_TRUE(w.faulty.outputs().range.valid);
+}
+
+TEST(SensorSuite, StuckSensorsRepeatTheirLastReadingAtTheirRate) {
+  Twins w;
+  w.run(250);
+  SensorFaults f;
+  f.baro_stuck = true;
+  f.mag_stuck = true;
+  w.faulty.set_faults(f);
+  const double p0 = w.faulty.outputs().baro.pressure_hpa;
+  const Vec3 m0 = w.faulty.outputs().mag.field_frd_gauss;
+  int baro_updates = 0;
+  for (int i = 0; i < 500; ++i) {
+    w.run(1);
+    if (w.faulty.outputs().baro_updated()) {
+      ++baro_updates;
+      EXPECT_EQ(w.faulty.outputs().baro.pressure_hpa, p0);
+    }
+  }
+  EXPECT_EQ(w.faulty.outputs().mag.field_frd_gauss, m0);
+  EXPECT_NE(w.healthy.outputs().mag.field_frd_gauss, m0) << "the vehicle turned: a live magnetometer changes";
+  EXPECT_GT(baro_updates, 50) << "a stuck sensor still reports";
+}
+
+TEST(SensorSuite, BaroDriftWalksAtItsRateAndGpsJumpsByItsOffset) {
+  Twins w;
+  w.run(250);
+  SensorFaults f;
+  f.baro_drift_m_s = 0.5;
+  f.gps_offset_ned_m = Vec3(0, 0, -20);  // 20 m up
+  w.faulty.set_faults(f);
+  w.run(2500);  // 10 s
+  const double drift = w.faulty.outputs().baro.pressure_altitude_m - w.healthy.outputs().baro.pressure_altitude_m;
+  EXPECT_NEAR(drift, 5.0, 0.1);
+  EXPECT_NEAR(w.faulty.outputs().gps.alt_msl_m - w.healthy.outputs().gps.alt_msl_m, 20.0, 1e-6);
+  EXPECT_EQ(w.faulty.outputs().gps.fix_type, w.healthy.outputs().gps.fix_type);
+  // the drift stops: the offset goes back to zero
+  w.faulty.set_faults({});
+  w.run(250);
+  EXPECT_NEAR(w.faulty.outputs().baro.pressure_altitude_m, w.healthy.outputs().baro.pressure_altitude_m, 1e-9);
+}
+
+TEST(SensorSuite, JammingLosesTheFixAndAddsNoise) {
+  Twins w;
+  w.run(250);
+  SensorFaults f;
+  f.gps_jamming = true;
+  w.faulty.set_faults(f);
+  double worst_m = 0;
+  for (int i = 0; i < 10; ++i) {
+    w.run(25);
+    const GpsSample& a = w.healthy.outputs().gps;
+    const GpsSample& b = w.faulty.outputs().gps;
+    EXPECT_LT(b.fix_type, 3);
+    EXPECT_GE(b.eph_m, 50.0);
+    worst_m = std::max(worst_m, std::abs(b.alt_msl_m - a.alt_msl_m));
+  }
+  EXPECT_GT(worst_m, 1.0) << "jamming: position noise times 100";
+  EXPECT_EQ(w.healthy.outputs().gps.fix_type, 3);
+}
+
 }  // namespace
 }  // namespace hilsim::sim

@@ -177,5 +177,18 @@ TEST(Wind, CommandedGustRisesToItsPeakAndEnds) {
   EXPECT_THROW(w.command_gust(0, Vec3(1, 0, 0), 0.0), std::invalid_argument);
 }
 
+TEST(Wind, AShiftStepsTheSteadyWind) {
+  WindConfig c;
+  c.mean_ned_m_s = Vec3(1, 0, 0);
+  WindModel w(c, 1);
+  w.advance(s_to_ns(1.0), 10);
+  EXPECT_NEAR((w.wind_ned_m_s() - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+  w.set_wind_shift(Vec3(0, 6, 0));
+  w.advance(s_to_ns(1.004), 10);
+  EXPECT_NEAR((w.wind_ned_m_s() - Vec3(1, 6, 0)).norm(), 0.0, 1e-12);
+  w.set_wind_shift(Vec3::Zero());
+  EXPECT_NEAR((w.wind_ned_m_s() - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace hilsim::sim

@@ -37,6 +37,9 @@ TEST(ControlApi, BadInputIsRefusedWithAMessageNamingWhatIsWrong) {
   expect("/api/fault", R"({"vehicle": 0, "fault": "motor_failure", "motor": 9})", 409, "motors 1..4");
   expect("/api/fault", R"({"vehicle": 0, "fault": "motor_failure"})", 400, "'motor' missing");
   expect("/api/fault", R"({"vehicle": 0, "fault": "gps_loss", "on": "yes"})", 400, "'on' must be");
+  expect("/api/fault", R"({"vehicle": 0, "fault": "gps_jump", "offset_m": [1, 2]})", 400, "offset_m");
+  expect("/api/fault", R"({"vehicle": 0, "fault": "thrust_loss", "motor": 7})", 400, "motor");
+  expect("/api/fault", R"({"vehicle": 0, "fault": "baro_drift", "rate": 1})", 400, "rate");
   expect("/api/drive", R"({"object": "crate"})", 409, "not driven");
   expect("/api/drive", R"({"object": "boat"})", 404, "no such object");
   expect("/api/drive", R"({"object": "cart", "v_north": 500})", 400, "'v_north'");
@@ -108,6 +111,25 @@ TEST(ControlApi, FaultsReachTheSession) {
   EXPECT_EQ(s.control().failed_motors.load(), 0u);
   EXPECT_FLOAT_EQ(s.control().noise_scale.load(), 1.0f);
   EXPECT_EQ(s.control().link_cut_until_ns.load(), 0);
+}
+
+// the scenario's fault kinds, asked for at run time: on the session's sim clock from now
+TEST(ControlApi, ScheduledKindsStartNowAndClearEndsThem) {
+  RunningCore rc;
+  ControlApi api(*rc.core, false);
+  runtime::VehicleSession& s = rc.alpha();
+  const ApiResponse r = api.post("/api/fault", R"({"vehicle": 0, "fault": "wind_shift", "wind_m_s": [0, 7, 0]})");
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_NE(body_of(r)["message"].get<std::string>().find("wind_shift until cleared"), std::string::npos) << r.body;
+  ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] > 6.0f; })) << "no wind shift felt";
+  EXPECT_EQ(s.stats().faults_started, 1u);
+  EXPECT_EQ(api.post("/api/fault", R"({"vehicle": 0, "fault": "clear"})").status, 200);
+  ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] < 3.0f; })) << "the shift outlived clear";
+  // one that ends by itself
+  EXPECT_EQ(api.post("/api/fault", R"({"vehicle": 0, "fault": "wind_shift", "wind_m_s": [0, 7, 0], "for": 0.2})").status,
+            200);
+  ASSERT_TRUE(rc.wait_for([&] { return s.stats().faults_started == 2; }));
+  ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] < 3.0f; })) << "still shifted after its 0.2 s";
 }
 
 TEST(ControlApi, DriveMovesTheObjectByItsCommandedVelocity) {

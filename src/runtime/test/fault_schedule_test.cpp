@@ -1,0 +1,152 @@
+#include "runtime/fault_schedule.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "runtime/scenario.h"
+
+namespace hilsim::runtime {
+namespace {
+
+FaultSpec parse(const std::string& yaml, bool require_at = true, int motors = 4) {
+  return parse_fault(ConfigNode::load_string(yaml, "faults.yaml"), require_at, -1, motors);
+}
+
+std::string error_of(const std::string& yaml, int motors = 4) {
+  try {
+    parse(yaml, true, motors);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FaultSchedule, ParsesEachKindWithItsKeys) {
+  FaultSpec f = parse("{fault: gps_jump, at: 12.5, for: 4, offset_m: [0, 30, 0]}");
+  EXPECT_EQ(f.kind, FaultKind::kGpsJump);
+  EXPECT_DOUBLE_EQ(f.at_s, 12.5);
+  EXPECT_DOUBLE_EQ(f.duration_s, 4);
+  EXPECT_EQ(f.vector, Vec3(0, 30, 0));
+  f = parse("{fault: thrust_loss, at: 1, motor: 3, scale: 0.4}");
+  EXPECT_EQ(f.motor, 2);
+  EXPECT_DOUBLE_EQ(f.value, 0.4);
+  f = parse("{fault: imu_bias, at: 1, gyro_deg_s: [0, 0, 5.729577951308232]}");
+  EXPECT_NEAR(f.vector2.z(), 0.1, 1e-12);
+  f = parse("{fault: wind_gust, at: 1}");
+  EXPECT_DOUBLE_EQ(f.duration_s, 3) << "a gust has a length";
+  f = parse("{fault: link_cut}", false);
+  EXPECT_DOUBLE_EQ(f.at_s, -1) << "a run-time request starts when the session takes it";
+}
+
+TEST(FaultSchedule, RejectsBadEntriesNamingTheKey) {
+  EXPECT_NE(error_of("{fault: gps_drop, at: 1}").find("unknown fault 'gps_drop'"), std::string::npos);
+  EXPECT_NE(error_of("{fault: gps_loss, at: 1}").size(), 1u);
+  EXPECT_EQ(error_of("{fault: gps_loss, at: 1}"), "");
+  EXPECT_NE(error_of("{fault: gps_loss}").find("'at'"), std::string::npos);
+  EXPECT_NE(error_of("{fault: gps_loss, at: -2}").find("at"), std::string::npos);
+  EXPECT_NE(error_of("{fault: motor_failure, at: 1}").find("motor"), std::string::npos);
+  EXPECT_NE(error_of("{fault: motor_failure, at: 1, motor: 5}").find("motor"), std::string::npos);
+  EXPECT_NE(error_of("{fault: thrust_loss, at: 1, motor: 1, scale: 2}").find("scale"), std::string::npos);
+  EXPECT_NE(error_of("{fault: gps_loss, at: 1, offset_m: [1, 2, 3]}").find("offset_m"), std::string::npos)
+      << "a key of another kind is a typo";
+  EXPECT_NE(error_of("{fault: imu_bias, at: 1}").find("accel_m_s2 or gyro_deg_s"), std::string::npos);
+  EXPECT_NE(error_of("{fault: gps_jump, at: 1, offset_m: [1, 2]}").find("offset_m"), std::string::npos);
+  EXPECT_NE(error_of("[1, 2]").find("expected a map"), std::string::npos);
+}
+
+TEST(FaultSchedule, FaultsBeginAndEndOnTheSimClockAndCombine) {
+  std::vector<FaultSpec> list;
+  list.push_back(parse("{fault: gps_loss, at: 2, for: 3}"));
+  list.push_back(parse("{fault: sensor_noise, at: 1, scale: 10}"));
+  list.push_back(parse("{fault: sensor_noise, at: 4, scale: 2, for: 1}"));
+  list.push_back(parse("{fault: thrust_loss, at: 3, motor: 2, scale: 0.7}"));
+  list.push_back(parse("{fault: thrust_loss, at: 3.5, motor: 2, scale: 0.5, for: 1}"));
+  list.push_back(parse("{fault: wind_gust, at: 4.5, wind_m_s: [0, 6, 0], for: 2}"));
+  FaultSchedule s(list);
+  std::vector<std::string> edges;
+  auto step_to = [&](double t) {
+    return s.advance(s_to_ns(t), [&](const FaultSpec& f, bool started) {
+      edges.push_back(std::string(to_string(f.kind)) + (started ? "+" : "-"));
+    });
+  };
+  EXPECT_FALSE(step_to(0.5));
+  EXPECT_TRUE(step_to(1.0));
+  EXPECT_DOUBLE_EQ(s.state().noise_scale, 10);
+  EXPECT_FALSE(s.state().gps_lost);
+  EXPECT_FALSE(step_to(1.5));
+  EXPECT_TRUE(step_to(2.0));
+  EXPECT_TRUE(s.state().gps_lost);
+  step_to(3.6);
+  EXPECT_DOUBLE_EQ(s.state().thrust_scale[1], 0.5) << "the weakest scale of a motor wins";
+  step_to(4.2);
+  EXPECT_DOUBLE_EQ(s.state().noise_scale, 20) << "noise scales multiply";
+  for (double t = 4.3; t < 5.05; t += 0.1) step_to(t);
+  EXPECT_FALSE(s.state().gps_lost) << "ended after its 3 s";
+  EXPECT_DOUBLE_EQ(s.state().thrust_scale[1], 0.7);
+  EXPECT_DOUBLE_EQ(s.state().noise_scale, 10);
+  const std::vector<std::string> want = {"sensor_noise+", "gps_loss+",  "thrust_loss+", "thrust_loss+", "sensor_noise+",
+                                         "thrust_loss-",  "wind_gust+", "gps_loss-",    "sensor_noise-"};
+  EXPECT_EQ(edges, want);
+  // a request at run time, then clear: every active fault ends, none comes back
+  FaultSpec cut = parse("{fault: link_cut, at: 5.5}");
+  s.add(cut);
+  step_to(5.5);
+  EXPECT_TRUE(s.state().link_cut);
+  s.clear_active(6.0);
+  EXPECT_FALSE(s.state().link_cut);
+  EXPECT_DOUBLE_EQ(s.state().noise_scale, 1);
+  EXPECT_FALSE(step_to(100));
+}
+
+TEST(FaultSchedule, SameScheduleSameEdgesWhateverTheStepping) {
+  // deterministic on the sim clock: a fault begins at the first step at or after its time
+  std::vector<FaultSpec> list = {parse("{fault: baro_stuck, at: 0.01, for: 0.02}")};
+  for (const TimeNs dt : {kNsPerMs, 4 * kNsPerMs}) {
+    FaultSchedule s(list);
+    TimeNs began = -1, ended = -1;
+    for (TimeNs t = 0; t < 100 * kNsPerMs; t += dt)
+      s.advance(t, [&](const FaultSpec&, bool started) { (started ? began : ended) = t; });
+    EXPECT_EQ(began, 12 * kNsPerMs - (dt == kNsPerMs ? 2 * kNsPerMs : 0));
+    EXPECT_EQ(ended, 32 * kNsPerMs - (dt == kNsPerMs ? 2 * kNsPerMs : 0));
+  }
+}
+
+TEST(Scenario, FaultsGoToTheirVehicles) {
+  const std::string yaml = R"(
+vehicles:
+  - {name: a, link: {kind: none}}
+  - {name: b, link: {kind: none}}
+faults:
+  - {vehicle: b, at: 10, fault: gps_loss, for: 5}
+  - {vehicle: all, at: 20, fault: wind_gust}
+)";
+  const Scenario sc = parse_scenario(yaml, "f.yaml");
+  ASSERT_EQ(sc.vehicles.size(), 2u);
+  EXPECT_EQ(sc.vehicles[0].faults.size(), 1u);
+  ASSERT_EQ(sc.vehicles[1].faults.size(), 2u);
+  EXPECT_EQ(sc.vehicles[1].faults[0].kind, FaultKind::kGpsLoss);
+  auto error_of_scenario = [](const std::string& text) {
+    try {
+      parse_scenario(text, "f.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string two = "vehicles:\n  - {name: a, link: {kind: none}}\n  - {name: b, link: {kind: none}}\n";
+  EXPECT_NE(error_of_scenario(two + "faults:\n  - {at: 1, fault: gps_loss}\n").find("which vehicle"),
+            std::string::npos);
+  EXPECT_NE(error_of_scenario(two + "faults:\n  - {vehicle: c, at: 1, fault: gps_loss}\n").find("no vehicle named 'c'"),
+            std::string::npos);
+  EXPECT_NE(error_of_scenario(two + "faults:\n  - {vehicle: a, at: 1, fault: gps_loss}\n  - {vehicle: a, at: 1}\n")
+                .find("f.yaml:6:5: key 'faults[1]': missing required key 'fault'"),
+            std::string::npos)
+      << "the error names the file and line";
+  const std::string one = "vehicles:\n  - {name: a, link: {kind: none}}\nfaults:\n  - {at: 1, fault: mag_stuck}\n";
+  EXPECT_EQ(parse_scenario(one, "f.yaml").vehicles[0].faults.size(), 1u);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
