@@ -12,13 +12,13 @@ struct KindName {
   const char* name;
 };
 constexpr KindName kKinds[] = {
-    {FaultKind::kGpsLoss, "gps_loss"},           {FaultKind::kGpsJump, "gps_jump"},
-    {FaultKind::kGpsJamming, "gps_jamming"},     {FaultKind::kBaroStuck, "baro_stuck"},
-    {FaultKind::kBaroDrift, "baro_drift"},       {FaultKind::kMagStuck, "mag_stuck"},
-    {FaultKind::kImuBias, "imu_bias"},           {FaultKind::kRangeDropout, "range_dropout"},
-    {FaultKind::kFlowDropout, "flow_dropout"},   {FaultKind::kMotorFailure, "motor_failure"},
-    {FaultKind::kThrustLoss, "thrust_loss"},     {FaultKind::kSensorNoise, "sensor_noise"},
-    {FaultKind::kWindGust, "wind_gust"},         {FaultKind::kWindShift, "wind_shift"},
+    {FaultKind::kGpsLoss, "gps_loss"},         {FaultKind::kGpsJump, "gps_jump"},
+    {FaultKind::kGpsJamming, "gps_jamming"},   {FaultKind::kBaroStuck, "baro_stuck"},
+    {FaultKind::kBaroDrift, "baro_drift"},     {FaultKind::kMagStuck, "mag_stuck"},
+    {FaultKind::kImuBias, "imu_bias"},         {FaultKind::kRangeDropout, "range_dropout"},
+    {FaultKind::kFlowDropout, "flow_dropout"}, {FaultKind::kMotorFailure, "motor_failure"},
+    {FaultKind::kThrustLoss, "thrust_loss"},   {FaultKind::kSensorNoise, "sensor_noise"},
+    {FaultKind::kWindGust, "wind_gust"},       {FaultKind::kWindShift, "wind_shift"},
     {FaultKind::kLinkCut, "link_cut"},
 };
 
@@ -107,7 +107,8 @@ FaultSpec parse_fault(const ConfigNode& node, bool require_at, double default_at
   return f;
 }
 
-FaultSchedule::FaultSchedule(std::vector<FaultSpec> faults) : faults_(std::move(faults)), phase_(faults_.size(), kPending) {
+FaultSchedule::FaultSchedule(std::vector<FaultSpec> faults)
+    : faults_(std::move(faults)), phase_(faults_.size(), kPending) {
   update_next_edge();
 }
 
@@ -130,28 +131,53 @@ void FaultSchedule::recompute() {
     if (phase_[i] != kActive) continue;
     const FaultSpec& f = faults_[i];
     switch (f.kind) {
-      case FaultKind::kGpsLoss: s.gps_lost = true; break;
-      case FaultKind::kGpsJump: s.sensors.gps_offset_ned_m += f.vector; break;
-      case FaultKind::kGpsJamming: s.sensors.gps_jamming = true; break;
-      case FaultKind::kBaroStuck: s.sensors.baro_stuck = true; break;
-      case FaultKind::kBaroDrift: s.sensors.baro_drift_m_s += f.value; break;
-      case FaultKind::kMagStuck: s.sensors.mag_stuck = true; break;
+      case FaultKind::kGpsLoss:
+        s.gps_lost = true;
+        break;
+      case FaultKind::kGpsJump:
+        s.sensors.gps_offset_ned_m += f.vector;
+        break;
+      case FaultKind::kGpsJamming:
+        s.sensors.gps_jamming = true;
+        break;
+      case FaultKind::kBaroStuck:
+        s.sensors.baro_stuck = true;
+        break;
+      case FaultKind::kBaroDrift:
+        s.sensors.baro_drift_m_s += f.value;
+        break;
+      case FaultKind::kMagStuck:
+        s.sensors.mag_stuck = true;
+        break;
       case FaultKind::kImuBias:
         s.sensors.accel_bias_frd_m_s2 += f.vector;
         s.sensors.gyro_bias_frd_rad_s += f.vector2;
         break;
-      case FaultKind::kRangeDropout: s.sensors.range_dropout = true; break;
-      case FaultKind::kFlowDropout: s.sensors.flow_dropout = true; break;
-      case FaultKind::kMotorFailure: s.failed_motors |= 1u << f.motor; break;
+      case FaultKind::kRangeDropout:
+        s.sensors.range_dropout = true;
+        break;
+      case FaultKind::kFlowDropout:
+        s.sensors.flow_dropout = true;
+        break;
+      case FaultKind::kMotorFailure:
+        s.failed_motors |= 1u << f.motor;
+        break;
       case FaultKind::kThrustLoss: {
         double& k = s.thrust_scale[static_cast<std::size_t>(f.motor)];
         k = std::min(k, f.value);
         break;
       }
-      case FaultKind::kSensorNoise: s.noise_scale *= f.value; break;
-      case FaultKind::kWindGust: break;  // an event, not a state
-      case FaultKind::kWindShift: s.wind_shift_ned_m_s += f.vector; break;
-      case FaultKind::kLinkCut: s.link_cut = true; break;
+      case FaultKind::kSensorNoise:
+        s.noise_scale *= f.value;
+        break;
+      case FaultKind::kWindGust:
+        break;  // an event, not a state
+      case FaultKind::kWindShift:
+        s.wind_shift_ned_m_s += f.vector;
+        break;
+      case FaultKind::kLinkCut:
+        s.link_cut = true;
+        break;
     }
   }
   state_ = s;
@@ -161,7 +187,8 @@ void FaultSchedule::update_next_edge() {
   double next = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultSpec& f = faults_[i];
-    if (phase_[i] == kPending) next = std::min(next, f.at_s);
+    if (phase_[i] == kPending)
+      next = std::min(next, f.at_s);
     else if (phase_[i] == kActive && f.kind != FaultKind::kWindGust && f.duration_s > 0)
       next = std::min(next, f.at_s + f.duration_s);
   }

@@ -223,10 +223,9 @@ void Multirotor::step(const ActuatorInput& input, const EnvironmentSample& env, 
   std::array<double, MultirotorParams::kMaxRotors> omega_cmd{};
   for (int i = 0; i < rotor_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    omega_cmd[k] =
-        (failed_rotors_ >> i) & 1u
-            ? 0.0
-            : speed_scale * speed_factor_[k] * commanded_omega_rad_s(input.controls[k], input.armed);
+    omega_cmd[k] = (failed_rotors_ >> i) & 1u
+                       ? 0.0
+                       : speed_scale * speed_factor_[k] * commanded_omega_rad_s(input.controls[k], input.armed);
   }
   const Vec3 v_start_ned_m_s = state_.body.v_ned_m_s;
 

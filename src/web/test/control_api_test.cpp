@@ -126,8 +126,9 @@ TEST(ControlApi, ScheduledKindsStartNowAndClearEndsThem) {
   EXPECT_EQ(api.post("/api/fault", R"({"vehicle": 0, "fault": "clear"})").status, 200);
   ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] < 3.0f; })) << "the shift outlived clear";
   // one that ends by itself
-  EXPECT_EQ(api.post("/api/fault", R"({"vehicle": 0, "fault": "wind_shift", "wind_m_s": [0, 7, 0], "for": 0.2})").status,
-            200);
+  EXPECT_EQ(
+      api.post("/api/fault", R"({"vehicle": 0, "fault": "wind_shift", "wind_m_s": [0, 7, 0], "for": 0.2})").status,
+      200);
   ASSERT_TRUE(rc.wait_for([&] { return s.stats().faults_started == 2; }));
   ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] < 3.0f; })) << "still shifted after its 0.2 s";
 }
