@@ -42,7 +42,8 @@ int cmd_validate(int argc, char** argv) {
     // build every vehicle (model preset, sensors, environment) without opening links
     for (const auto& v : sc.vehicles) {
       try {
-        (void)hilsim::runtime::make_vehicle(sc, v);
+        const auto vehicle = hilsim::runtime::make_vehicle(sc, v);
+        hilsim::runtime::check_fault_motors(v.faults, vehicle->model().actuator_count());
       } catch (const std::exception& e) {
         throw hilsim::ConfigError(sc.file + ": vehicle '" + v.name + "': " + e.what());
       }
@@ -58,6 +59,12 @@ int cmd_validate(int argc, char** argv) {
     for (const auto& v : sc.vehicles)
       std::printf("  %-12s sysid %3d  model %-8s link %-14s port %5d  pose N %.1f E %.1f\n", v.name.c_str(), v.sysid,
                   v.model.c_str(), hilsim::runtime::to_string(v.link.kind), v.link.port, v.pose.north_m, v.pose.east_m);
+    for (const auto& v : sc.vehicles)
+      for (const auto& f : v.faults) std::printf("  %-12s fault %s\n", v.name.c_str(), describe(f).c_str());
+    for (const auto& g : sc.ground_stations)
+      if (g.impair.in.any() || g.impair.out.any())
+        std::printf("  %s impaired: in %s; out %s\n", g.spec.c_str(), g.impair.in.describe().c_str(),
+                    g.impair.out.describe().c_str());
     return 0;
   } catch (const hilsim::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -29,6 +29,12 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   set_tests_properties(mission.obstacles_world_three_vehicles world.mission_into_a_wall_is_logged
                        mission.obstacles_world_three_vehicles_remote world.mission_into_a_wall_is_logged_remote
                        PROPERTIES LABELS "mission;world" TIMEOUT 200)
+  # the same mission over a ground-station link that loses 15 % of the frames each way, duplicates
+  # and reorders 3 % and delays them 30..50 ms: the mission protocol's retries get it through
+  add_test(NAME mission.node_gcs_lossy_link
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 2 24804 24820)
+  set_tests_properties(mission.node_gcs_lossy_link PROPERTIES LABELS "mission;faults" TIMEOUT 200 ENVIRONMENT
+                       "IMPAIR={loss_pct: 15, duplicate_pct: 3, reorder_pct: 3, latency_ms: 30, jitter_ms: 20}")
   # the scenario's faults: list: GPS loss / jamming on one of two vehicles at sim 30 s, its
   # failsafe lands and disarms it, the other flies on (scripts/fault_test.sh)
   add_test(NAME faults.gps_loss_lands_one_vehicle_only

@@ -6,10 +6,12 @@
 # With WORLD (a world file, e.g. obstacles.xml) the vehicles fly in that
 # world, in-process, and the run must also end without a single collision;
 # with REMOTE=PORT too, the world is served by a hilsim-world process on
-# that control port instead.
-#   [REMOTE=PORT] scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT [WORLD]
+# that control port instead. With IMPAIR (a scenario impair: map, e.g.
+# "{loss_pct: 5, latency_ms: 30, jitter_ms: 10}") the ground station's link
+# loses and delays frames both ways, and the mission must still be flown.
+#   [REMOTE=PORT] [IMPAIR=MAP] scripts/mission_test.sh BUILD_DIR N GCS_PORT BASE_PORT [WORLD]
 set -uo pipefail
-build=$1 n=$2 gcs_port=$3 base=$4 world=${5:-} remote=${REMOTE:-}
+build=$1 n=$2 gcs_port=$3 base=$4 world=${5:-} remote=${REMOTE:-} impair=${IMPAIR:-}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 pids=()
@@ -21,7 +23,7 @@ environment: {wind: {mean_ned_m_s: [2.0, 0.0, 0.0]}}
 vehicles:
   - {name: uav, model: x500, count: $n, formation: {shape: line, spacing_m: 8}, companion: none,
      link: {kind: px4-sitl, port: $base, timeout_s: 2.0, route_mavlink: true}}
-ground_stations: [udp:127.0.0.1:$gcs_port]
+ground_stations: [{endpoint: "udp:127.0.0.1:$gcs_port", impair: ${impair:-{\}}}]
 YAML
 if [ -n "$world" ] && [ -n "$remote" ]; then
   "$build/apps/hilsim-world" --listen "127.0.0.1:$remote" "$world" > "$work/world.txt" 2> "$work/world.log" &
@@ -51,6 +53,12 @@ if [ -n "$world" ] && [ "$status" -eq 0 ]; then
   if ! grep -q "impacts 0" "$work/core.txt"; then echo "no world in the core's summary"; status=1; fi
   if grep -E "impacts [1-9]" "$work/core.txt"; then echo "a vehicle hit something"; status=1; fi
   grep "collision:" "$work/core.log" | head -5
+fi
+if [ -n "$impair" ]; then
+  kill -INT "$core" 2>/dev/null
+  wait "$core" 2>/dev/null
+  grep -A2 "udp:127.0.0.1:$gcs_port" "$work/core.txt" | grep impaired
+  grep -q "impaired in (loss" "$work/core.txt" || { echo "no impaired link in the core's summary"; status=1; }
 fi
 [ "$status" -eq 0 ] || { echo "--- gcs log"; cat "$work/gcs.log"; echo "--- core log"; tail -20 "$work/core.log"; }
 exit "$status"

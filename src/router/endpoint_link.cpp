@@ -32,6 +32,15 @@ EndpointLink& EndpointHub::make_link(Attached& a, io::Endpoint& ep, const std::s
   auto link = std::make_unique<EndpointLink>(name, ep);
   link->in_filter = a.options.in_filter;
   link->out_filter = a.options.out_filter;
+  if (a.options.impair_out.any())
+    link->tx_impaired = std::make_unique<ImpairedPath>(
+        ep.reactor(), a.options.impair_out, [&ep](const mavlink::Frame& f, TimeNs) { ep.send(f.data(), f.size()); });
+  if (a.options.impair_in.any()) {
+    EndpointLink* l = link.get();
+    link->rx_impaired = std::make_unique<ImpairedPath>(
+        ep.reactor(), a.options.impair_in,
+        [this, l](const mavlink::Frame& f, TimeNs due_ns) { router_.route(*l, f, due_ns); });
+  }
   router_.add_link(*link);
   EndpointLink& ref = *link;
   if (&ep == a.endpoint.get())
@@ -65,7 +74,12 @@ void EndpointHub::on_bytes(Attached& a, io::Endpoint& from, const std::uint8_t* 
   }
   if (!link) return;
   const TimeNs rx_ns = io::monotonic_now_ns();
-  link->parser.feed(data, len, [&](const mavlink::Frame& f) { router_.route(*link, f, rx_ns); });
+  link->parser.feed(data, len, [&](const mavlink::Frame& f) {
+    if (link->rx_impaired)
+      link->rx_impaired->push(f);
+    else
+      router_.route(*link, f, rx_ns);
+  });
 }
 
 void EndpointHub::retire_counters(const EndpointLink& link) { add_counters(gone_, link.parser.counters()); }
@@ -127,6 +141,22 @@ std::string EndpointHub::format_stats() const {
                   static_cast<unsigned long long>(s.tx_dropped_full),
                   static_cast<unsigned long long>(s.tx_dropped_no_peer));
     out += line;
+    auto impaired = [&](const char* way, const ImpairedPath* path) {
+      if (!path) return;
+      const ImpairmentCounters& k = path->counters();
+      std::snprintf(line, sizeof line,
+                    "  %-20s impaired %s (%s): %llu frames, lost %llu, overflow %llu, duplicated %llu, reordered "
+                    "%llu, delivered %llu\n",
+                    "", way, path->config().describe().c_str(), static_cast<unsigned long long>(k.frames),
+                    static_cast<unsigned long long>(k.lost), static_cast<unsigned long long>(k.overflow),
+                    static_cast<unsigned long long>(k.duplicated), static_cast<unsigned long long>(k.reordered),
+                    static_cast<unsigned long long>(k.delivered));
+      out += line;
+    };
+    if (a->link) {
+      impaired("in", a->link->rx_impaired.get());
+      impaired("out", a->link->tx_impaired.get());
+    }
   }
   return out;
 }

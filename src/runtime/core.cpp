@@ -213,8 +213,16 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   for (const auto& s : sessions_) sysids.push_back(s->config().sysid);
   telemetry_ = std::make_unique<TelemetryBoard>(sysids);
   gs_->set_telemetry_board(telemetry_.get());
-  for (const std::string& spec : scenario_.ground_stations) endpoint_ports_.push_back(gs_->add_endpoint(spec));
-  for (const std::string& spec : scenario_.endpoints) endpoint_ports_.push_back(gs_->add_endpoint(spec));
+  auto attach = [&](const RouterEndpointConfig& e, router::AttachOptions a) {
+    a.impair_in = e.impair.in;
+    a.impair_out = e.impair.out;
+    if (!options_.quiet && (a.impair_in.any() || a.impair_out.any()))
+      std::fprintf(stderr, "hilsim: endpoint %s impaired: in %s; out %s\n", e.spec.c_str(),
+                   a.impair_in.describe().c_str(), a.impair_out.describe().c_str());
+    return gs_->add_endpoint(e.spec, a);
+  };
+  for (const RouterEndpointConfig& e : scenario_.ground_stations) endpoint_ports_.push_back(attach(e, {}));
+  for (const RouterEndpointConfig& e : scenario_.endpoints) endpoint_ports_.push_back(attach(e, {}));
   for (auto& shard : shards_)
     for (VehicleSession* s : shard->sessions()) {
       // PX4 SITL serves its own MAVLink: the router stays out of its way;
@@ -230,7 +238,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         // a companion hears its own vehicle only, as PX4's offboard link
         router::AttachOptions a;
         a.out_filter.allow_source(static_cast<std::uint8_t>(s->config().sysid));
-        gs_->add_endpoint(s->config().companion, a);
+        attach({s->config().companion, s->config().companion_impair}, a);
       }
     }
   build_s_ = ns_to_s(io::monotonic_now_ns() - t_build_ns);
@@ -383,6 +391,11 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                build_s_, run_cpu_s_, wall_s_ > 0 ? 100.0 * run_cpu_s_ / wall_s_ : 0.0,
                vehicle_sim_s > 0 ? 1e3 * run_cpu_s_ / vehicle_sim_s : 0.0, peak_rss_mib(),
                vehicles > 0 ? peak_rss_mib() * 1024.0 / vehicles : 0.0);
+  if (gs_) {
+    // every router endpoint: what came in (and was refused), what went out, what a lossy link did
+    const std::string eps = gs_->format_endpoint_stats();
+    if (!eps.empty()) std::fprintf(out, "  router endpoints:\n%s", eps.c_str());
+  }
   if (cameras_) {
     std::fprintf(out, "  cameras (rendered by %s):\n", cameras_->gl_renderer().c_str());
     for (std::size_t v = 0; v < sessions_.size(); ++v)

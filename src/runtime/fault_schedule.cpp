@@ -1,7 +1,9 @@
 #include "runtime/fault_schedule.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 namespace hilsim::runtime {
@@ -105,6 +107,23 @@ FaultSpec parse_fault(const ConfigNode& node, bool require_at, double default_at
   }
   node.expect_keys(keys);
   return f;
+}
+
+void check_fault_motors(const std::vector<FaultSpec>& faults, int motor_count) {
+  for (const FaultSpec& f : faults)
+    if ((f.kind == FaultKind::kMotorFailure || f.kind == FaultKind::kThrustLoss) && f.motor >= motor_count)
+      throw std::invalid_argument(std::string("fault ") + to_string(f.kind) + " at " + std::to_string(f.at_s) +
+                                  " s names motor " + std::to_string(f.motor + 1) + ", but the model has " +
+                                  std::to_string(motor_count));
+}
+
+std::string describe(const FaultSpec& f) {
+  char line[160];
+  if (f.duration_s > 0)
+    std::snprintf(line, sizeof line, "%s at %.3g s for %.3g s", to_string(f.kind), f.at_s, f.duration_s);
+  else
+    std::snprintf(line, sizeof line, "%s at %.3g s", to_string(f.kind), f.at_s);
+  return line;
 }
 
 FaultSchedule::FaultSchedule(std::vector<FaultSpec> faults)

@@ -83,6 +83,11 @@ struct FaultSpec {
 // Throws ConfigError naming the entry and the key.
 FaultSpec parse_fault(const ConfigNode& node, bool require_at, double default_at_s, int motor_count);
 
+// throws std::invalid_argument when a fault names a motor beyond `motor_count`
+void check_fault_motors(const std::vector<FaultSpec>& faults, int motor_count);
+// "gps_loss at 40 s for 20 s" (for listings)
+std::string describe(const FaultSpec& fault);
+
 struct FaultState {
   sim::SensorFaults sensors;
   bool gps_lost = false;

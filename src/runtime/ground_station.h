@@ -55,6 +55,8 @@ class GroundStation {
 
   // after join(): router and endpoint statistics
   std::string format_stats() const;
+  // after join(): each endpoint's frames, parser errors, drops and impairments
+  std::string format_endpoint_stats() const { return hub_.format_stats(); }
   const router::Router& router() const { return router_; }
   // routing passes run so far (how often the thread woke to route); any thread
   std::uint64_t passes() const { return passes_.load(std::memory_order_relaxed); }

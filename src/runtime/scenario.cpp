@@ -102,17 +102,57 @@ Pose formation_pose(const ConfigNode& formation, const Pose& base, int i, int co
   return p;
 }
 
-std::vector<std::string> parse_endpoint_list(const ConfigNode& node) {
-  std::vector<std::string> out;
+LinkImpairments parse_impairments(const ConfigNode& n, std::uint64_t default_seed) {
+  LinkImpairments out;
+  if (!n.defined()) return out;
+  if (!n.is_map()) n.fail("expected a map such as {loss_pct: 5, latency_ms: 40}");
+  n.expect_keys({"loss_pct", "duplicate_pct", "reorder_pct", "latency_ms", "jitter_ms", "rate_kbps", "max_queue_frames",
+                 "seed", "direction"});
+  router::ImpairmentConfig c;
+  c.loss_pct = n.get_double("loss_pct", 0, 0, 100);
+  c.duplicate_pct = n.get_double("duplicate_pct", 0, 0, 100);
+  c.reorder_pct = n.get_double("reorder_pct", 0, 0, 100);
+  c.latency_ms = n.get_double("latency_ms", 0, 0, 600000);
+  c.jitter_ms = n.get_double("jitter_ms", 0, 0, 60000);
+  c.rate_kbps = n.get_double("rate_kbps", 0, 0, 1e7);
+  c.max_queue_frames = static_cast<std::size_t>(n.get_int("max_queue_frames", 512, 2, 1 << 20));
+  c.seed = static_cast<std::uint64_t>(n.get_int("seed", static_cast<long long>(default_seed), 0, (1ll << 62)));
+  const std::string dir = n.get_choice("direction", "both", {"both", "in", "out"});
+  if (dir != "out") out.in = c;
+  if (dir != "in") {
+    out.out = c;
+    out.out.seed = c.seed + 0x5eed;  // the two ways lose different frames
+  }
+  return out;
+}
+
+std::string parse_endpoint_spec_text(const ConfigNode& node) {
+  const std::string spec = node.as<std::string>();
+  if (spec.find(':') == std::string::npos)
+    node.fail("expected an endpoint 'KIND:ADDRESS:PORT' (udp, udp-server, tcp, tcp-server, serial), got '" + spec +
+              "'");
+  return spec;
+}
+
+// a spec string, or {endpoint: SPEC, impair: {...}}
+RouterEndpointConfig parse_router_endpoint(const ConfigNode& node, std::uint64_t default_seed) {
+  RouterEndpointConfig e;
+  if (node.is_map()) {
+    node.expect_keys({"endpoint", "impair"});
+    e.spec = parse_endpoint_spec_text(node.required("endpoint"));
+    e.impair = parse_impairments(node["impair"], default_seed);
+  } else {
+    e.spec = parse_endpoint_spec_text(node);
+  }
+  return e;
+}
+
+std::vector<RouterEndpointConfig> parse_endpoint_list(const ConfigNode& node, std::uint64_t seed,
+                                                      std::uint64_t stream) {
+  std::vector<RouterEndpointConfig> out;
   if (!node.defined()) return out;
   if (!node.is_sequence()) node.fail("expected a list of endpoints such as 'udp:127.0.0.1:14550'");
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    const std::string spec = node[i].as<std::string>();
-    if (spec.find(':') == std::string::npos)
-      node[i].fail("expected an endpoint 'KIND:ADDRESS:PORT' (udp, udp-server, tcp, tcp-server, serial), got '" + spec +
-                   "'");
-    out.push_back(spec);
-  }
+  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(parse_router_endpoint(node[i], seed * 1000 + stream + i));
   return out;
 }
 
@@ -197,9 +237,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     sc.world = world::read_world_config(root["world"], std::filesystem::path(source_name).parent_path().string());
     sc.world.latitude_deg = sc.origin.lat_deg;  // where the sun is
   }
-  sc.ground_stations = parse_endpoint_list(root["ground_stations"]);
-  if (!root.has("ground_stations")) sc.ground_stations.push_back("udp:127.0.0.1:14550");
-  sc.endpoints = parse_endpoint_list(root["endpoints"]);
+  sc.ground_stations = parse_endpoint_list(root["ground_stations"], sc.seed, 100);
+  if (!root.has("ground_stations")) sc.ground_stations.push_back({"udp:127.0.0.1:14550", {}});
+  sc.endpoints = parse_endpoint_list(root["endpoints"], sc.seed, 200);
 
   const ConfigNode vehicles = root.required("vehicles");
   if (!vehicles.is_sequence() || vehicles.size() == 0) vehicles.fail("expected a non-empty list of vehicles");
@@ -235,7 +275,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       if (!vc.cameras.empty() && !root.has("world")) v["cameras"].fail("cameras need a world: add a 'world:' section");
       if (vc.world_sensors.defined() && !root.has("world"))
         v["world_sensors"].fail("world sensors need a world: add a 'world:' section");
-      vc.companion = v.get_string("companion", "udp:127.0.0.1:" + std::to_string(14540 + vc.instance));
+      vc.companion = "udp:127.0.0.1:" + std::to_string(14540 + vc.instance);
+      if (v["companion"].is_map()) {
+        const RouterEndpointConfig e = parse_router_endpoint(v["companion"], sc.seed * 1000 + 300 + vc.instance);
+        vc.companion = e.spec;
+        vc.companion_impair = e.impair;
+      } else if (v.has("companion")) {
+        vc.companion = v["companion"].as<std::string>();
+      }
       if (vc.sysid > 255 && vc.link.kind == LinkKind::kNone && vc.cameras.empty() && !vc.world_sensors.defined()) {
         // an engine-only vehicle speaks no MAVLink: past 255 it has no system id and stays off the router
         vc.sysid = 0;

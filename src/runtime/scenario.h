@@ -17,6 +17,7 @@
 
 #include "common/config.h"
 #include "render/camera_model.h"
+#include "router/link_impairment.h"
 #include "runtime/fault_schedule.h"
 #include "world/world_config.h"
 
@@ -61,6 +62,22 @@ struct LinkConfig {
   bool route_mavlink = false;
 };
 
+// link impairments on a router endpoint (router/link_impairment.h), read from
+//   impair: {loss_pct: 5, latency_ms: 40, jitter_ms: 10, duplicate_pct: 0,
+//            reorder_pct: 0, rate_kbps: 0, seed: N, direction: both | in | out}
+// `in`: what the endpoint's peer says, on its way to the router; `out`: what
+// the peer is sent. Seeds default to the scenario's seed and the endpoint's place.
+struct LinkImpairments {
+  router::ImpairmentConfig in, out;
+};
+
+// a ground station or extra router endpoint: a spec string, or
+// {endpoint: SPEC, impair: {...}}
+struct RouterEndpointConfig {
+  std::string spec;
+  LinkImpairments impair;
+};
+
 struct VehicleConfig {
   std::string name;
   int instance = 0;  // PX4 -i N
@@ -73,6 +90,7 @@ struct VehicleConfig {
   ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
   std::vector<render::CameraConfig> cameras;  // render/camera_model.h (needs a world)
   std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
+  LinkImpairments companion_impair;  // companion: {endpoint: SPEC, impair: {...}}
   std::vector<FaultSpec> faults;  // the scenario's `faults:` for this vehicle (runtime/fault_schedule.h)
 };
 
@@ -94,8 +112,8 @@ struct Scenario {
   bool spread_ticks = false;
   ConfigNode environment;  // gravity, magnetic field, wind (sim::read_environment_config)
   std::vector<VehicleConfig> vehicles;
-  std::vector<std::string> ground_stations;  // endpoint specs, default udp:127.0.0.1:14550
-  std::vector<std::string> endpoints;  // extra router endpoints
+  std::vector<RouterEndpointConfig> ground_stations;  // default udp:127.0.0.1:14550
+  std::vector<RouterEndpointConfig> endpoints;  // extra router endpoints
   // the synthetic world (src/world); without a `world:` section vehicles fly
   // over a flat ground plane and touch nothing
   bool has_world = false;

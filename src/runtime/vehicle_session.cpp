@@ -63,12 +63,11 @@ VehicleSession::VehicleSession(const VehicleConfig& config, std::unique_ptr<sim:
       lockstep_(lockstep_config(config, exchange_period_ns_)),
       world_messages_(static_cast<std::uint8_t>(config.sysid)) {
   if (options.timing_rows > 0) impacts_.reserve(4096);
-  const int motors = vehicle_->model().actuator_count();
-  for (const FaultSpec& f : config.faults)
-    if ((f.kind == FaultKind::kMotorFailure || f.kind == FaultKind::kThrustLoss) && f.motor >= motors)
-      throw std::invalid_argument("vehicle '" + config.name + "': fault " + to_string(f.kind) + " at " +
-                                  std::to_string(f.at_s) + " s names motor " + std::to_string(f.motor + 1) +
-                                  ", but its model has " + std::to_string(motors));
+  try {
+    check_fault_motors(config.faults, vehicle_->model().actuator_count());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("vehicle '" + config.name + "': " + e.what());
+  }
   faults_ = FaultSchedule(config.faults);
   control_.speed.store(options_.speed);
   applied_speed_ = options_.speed;

@@ -89,7 +89,7 @@ function distanceM(a, b) {
 const state = {};
 for (const id of vehicles) {
   state[id] = { id, phase: 'wait-heartbeat', home: null, pos: null, items: [], requested: new Set(),
-                reached: [], reachErrors: [], armed: false, landed: null, t0: Date.now(), done: false,
+                reached: [], passed: [], reachErrors: [], armed: false, landed: null, t0: Date.now(), done: false,
                 statustext: [], lastSend: 0, ackResult: null, closest: {}, askedRate: false };
 }
 
@@ -210,10 +210,18 @@ function onPacket(packet) {
     case common.MissionItemReached.MSG_ID:
       if (!v.reached.includes(m.seq)) {
         v.reached.push(m.seq);
+        v.passed = v.passed.filter((k) => k !== m.seq);  // the report came after all
         const it = v.items[m.seq];
         if (it && it.command === common.MavCmd.NAV_WAYPOINT && v.pos)
           v.reachErrors.push(distanceM({ lat: it.x / 1e7, lon: it.y / 1e7 }, v.pos));
       }
+      break;
+    case common.MissionCurrent.MSG_ID:
+      // on a lossy link a MISSION_ITEM_REACHED can be lost (it is sent once): the
+      // current item moving past an item says it was done too
+      if (v.phase === 'flying' || v.phase === 'done')
+        for (let k = 0; k < Math.min(m.seq, v.items.length); ++k)
+          if (!v.reached.includes(k) && !v.passed.includes(k)) v.passed.push(k);
       break;
     case common.ExtendedSysState.MSG_ID:
       v.landed = m.landedState;
@@ -251,12 +259,15 @@ function finish(code) {
   for (const id of vehicles) {
     const v = state[id];
     const homeErr = v.home && v.pos ? distanceM(v.home, v.pos) : null;
-    const wp = v.items.filter((it) => it.command === common.MavCmd.NAV_WAYPOINT).length;
-    const good = v.done && v.reachErrors.length === wp && Object.values(v.closest).every((e) => e <= 1.0);
+    const wps = v.items.map((it, k) => [it, k]).filter(([it]) => it.command === common.MavCmd.NAV_WAYPOINT);
+    const allDone = wps.every(([, k]) => v.reached.includes(k) || v.passed.includes(k));
+    const good = v.done && wps.length > 0 && allDone && Object.values(v.closest).length === wps.length &&
+      Object.values(v.closest).every((e) => e <= 1.0);
     ok = ok && good;
     process.stdout.write(JSON.stringify({
       sysid: id, result: good ? 'ok' : `failed in phase ${v.phase}`, items: v.items.length,
       reached: v.reached,
+      ...(v.passed.length ? { passed_unreported: v.passed } : {}),
       waypoint_closest_m: Object.values(v.closest).map((e) => Number(e.toFixed(3))),
       at_reach_report_m: v.reachErrors.map((e) => Number(e.toFixed(3))),
       landed_from_home_m: homeErr === null ? null : Number(homeErr.toFixed(3)),

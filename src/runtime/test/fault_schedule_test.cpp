@@ -150,3 +150,47 @@ faults:
 
 }  // namespace
 }  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Scenario, ImpairedEndpointsAndCompanions) {
+  const std::string yaml = R"(
+scenario: {seed: 9}
+vehicles:
+  - {name: a, companion: {endpoint: "udp:127.0.0.1:14540", impair: {loss_pct: 2, direction: out}}}
+ground_stations:
+  - udp:127.0.0.1:14550
+  - {endpoint: "udp:127.0.0.1:14551", impair: {loss_pct: 5, latency_ms: 40, jitter_ms: 10, rate_kbps: 57.6}}
+)";
+  const Scenario sc = parse_scenario(yaml, "i.yaml");
+  ASSERT_EQ(sc.ground_stations.size(), 2u);
+  EXPECT_FALSE(sc.ground_stations[0].impair.in.any());
+  const LinkImpairments& g = sc.ground_stations[1].impair;
+  EXPECT_EQ(sc.ground_stations[1].spec, "udp:127.0.0.1:14551");
+  EXPECT_DOUBLE_EQ(g.in.loss_pct, 5);
+  EXPECT_DOUBLE_EQ(g.out.latency_ms, 40);
+  EXPECT_DOUBLE_EQ(g.out.rate_kbps, 57.6);
+  EXPECT_NE(g.in.seed, g.out.seed) << "the two ways lose different frames";
+  EXPECT_EQ(sc.vehicles[0].companion, "udp:127.0.0.1:14540");
+  EXPECT_FALSE(sc.vehicles[0].companion_impair.in.any());
+  EXPECT_DOUBLE_EQ(sc.vehicles[0].companion_impair.out.loss_pct, 2);
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_scenario(text, "i.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string v = "vehicles:\n  - {name: a}\n";
+  EXPECT_NE(error_of(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss: 5}}]\n").find("loss"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss_pct: 101}}]\n").find("loss_pct"),
+      std::string::npos);
+  EXPECT_NE(error_of(v + "ground_stations: [{impair: {loss_pct: 1}}]\n").find("endpoint"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime

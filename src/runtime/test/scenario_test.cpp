@@ -38,7 +38,7 @@ vehicles:
   EXPECT_DOUBLE_EQ(sc.vehicles[3].pose.east_m, 10.0);
   EXPECT_DOUBLE_EQ(sc.vehicles[3].pose.north_m, 10.0);
   ASSERT_EQ(sc.ground_stations.size(), 1u);
-  EXPECT_EQ(sc.ground_stations[0], "udp:127.0.0.1:14550");
+  EXPECT_EQ(sc.ground_stations[0].spec, "udp:127.0.0.1:14550");
 }
 
 TEST(Scenario, GridAndCircleFormations) {
