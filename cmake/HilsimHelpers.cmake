@@ -85,13 +85,30 @@ function(hilsim_tests name)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
-# hilsim_fuzz(<target> SOURCE <file> LIBRARY <library under test>)
+# hilsim_fuzz(<target> SOURCE <file> LIBRARY <library under test> [CORPUS <dir>] [RUNS <n>])
 # A libFuzzer target (cmake --preset fuzz, clang only): coverage
 # instrumentation in the library under test, the fuzzer runtime and ASan
-# only in the target.
+# only in the target. In every other build with tests, the same source is
+# linked with tools/fuzz/smoke_main.cpp into <target>_smoke and run by ctest
+# as fuzz_smoke.<target> (label fuzz): the corpus, then RUNS seeded mutations
+# of it (default 20000) -- seconds, in CI.
 function(hilsim_fuzz target)
-  cmake_parse_arguments(F "" "SOURCE;LIBRARY" "" ${ARGN})
+  cmake_parse_arguments(F "" "SOURCE;LIBRARY;CORPUS;RUNS" "" ${ARGN})
   if(NOT HILSIM_BUILD_FUZZ)
+    if(HILSIM_BUILD_TESTS)
+      add_executable(${target}_smoke ${F_SOURCE} ${PROJECT_SOURCE_DIR}/tools/fuzz/smoke_main.cpp)
+      target_link_libraries(${target}_smoke PRIVATE hilsim::${F_LIBRARY} hilsim_warnings)
+      target_compile_definitions(${target}_smoke PRIVATE HILSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      if(NOT F_RUNS)
+        set(F_RUNS 20000)
+      endif()
+      set(corpus)
+      if(F_CORPUS)
+        set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/${F_CORPUS})
+      endif()
+      add_test(NAME fuzz_smoke.${target} COMMAND ${target}_smoke --runs ${F_RUNS} ${corpus})
+      set_tests_properties(fuzz_smoke.${target} PROPERTIES LABELS fuzz TIMEOUT 300)
+    endif()
     return()
   endif()
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -103,4 +120,5 @@ function(hilsim_fuzz target)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address)
   target_link_libraries(${target} PRIVATE hilsim::${F_LIBRARY} hilsim_warnings)
+  target_compile_definitions(${target} PRIVATE HILSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()

@@ -50,3 +50,5 @@ hilsim_tests(autopilot
   SOURCES ${AUTOPILOT_TESTS}
   # the flight tests fly the Simulation Engine's vehicles
   DEPS hilsim::autopilot hilsim::sim ${AUTOPILOT_TEST_DEPS})
+# libFuzzer target, clang only: cmake --preset fuzz; and its CI smoke run (fuzz_smoke.autopilot_inputs_fuzz)
+hilsim_fuzz(autopilot_inputs_fuzz SOURCE fuzz/inputs_fuzz.cpp LIBRARY autopilot CORPUS fuzz/corpus RUNS 50000)

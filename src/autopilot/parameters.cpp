@@ -1,6 +1,9 @@
 #include "autopilot/parameters.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -150,10 +153,25 @@ std::string ParameterSet::to_string() const {
 }
 
 void ParameterSet::save_file(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write parameter file");
-  out << to_string();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  // written beside and renamed over: a crash or a full disk mid-write leaves
+  // the old file whole, never half of the new one
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write parameter file");
+    out << to_string();
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": write failed (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot replace the parameter file: " + why);
+  }
 }
 
 }  // namespace hilsim::autopilot

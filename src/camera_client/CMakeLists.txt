@@ -9,4 +9,4 @@ hilsim_tests(camera_client
   SOURCES test/camera_client_test.cpp
   DEPS hilsim::camera_client)
 # libFuzzer target, clang only: cmake --preset fuzz (docs/protocols/camera.md)
-hilsim_fuzz(camera_udp_fuzz SOURCE fuzz/udp_frames_fuzz.cpp LIBRARY camera_client)
+hilsim_fuzz(camera_udp_fuzz SOURCE fuzz/udp_frames_fuzz.cpp LIBRARY camera_client CORPUS fuzz/corpus RUNS 200000)

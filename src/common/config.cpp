@@ -90,10 +90,16 @@ ConfigNode ConfigNode::required(const std::string& key) const {
   return child;
 }
 
+std::string ConfigNode::key_text(const YAML::Node& key) const {
+  // a key that is a list or a map (YAML allows it) names nothing here
+  if (!key.IsScalar()) ConfigNode(key, file_, path_).fail("a key must be a plain name, not a list or a map");
+  return key.Scalar();
+}
+
 std::vector<std::string> ConfigNode::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) out.push_back(key_text(kv.first));
   return out;
 }
 
@@ -192,7 +198,7 @@ void ConfigNode::expect_keys(const std::vector<std::string>& allowed) const {
     return;
   }
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first);
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

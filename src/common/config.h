@@ -72,6 +72,8 @@ class ConfigNode {
   const YAML::Node& yaml() const { return node_; }
 
  private:
+  std::string key_text(const YAML::Node& key) const;
+
   YAML::Node node_;
   std::shared_ptr<const std::string> file_;
   std::string path_;

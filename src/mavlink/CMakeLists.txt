@@ -41,4 +41,4 @@ if(HILSIM_BUILD_TESTS)
 endif()
 
 # libFuzzer target, clang only: cmake --preset fuzz
-hilsim_fuzz(mavlink_parser_fuzz SOURCE fuzz/parser_fuzz.cpp LIBRARY mavlink)
+hilsim_fuzz(mavlink_parser_fuzz SOURCE fuzz/parser_fuzz.cpp LIBRARY mavlink CORPUS fuzz/corpus RUNS 1000000)

@@ -18,3 +18,5 @@ hilsim_tests(runtime
 if(TARGET runtime_test)
   target_compile_definitions(runtime_test PRIVATE HILSIM_PYTHON_FOR_TESTS="${HILSIM_PYTHON}")
 endif()
+# libFuzzer target, clang only: cmake --preset fuzz; and its CI smoke run (fuzz_smoke.runtime_inputs_fuzz)
+hilsim_fuzz(runtime_inputs_fuzz SOURCE fuzz/inputs_fuzz.cpp LIBRARY runtime CORPUS fuzz/corpus)

@@ -36,3 +36,5 @@ add_custom_command(
   VERBATIM)
 add_custom_target(hilsim_web_page ALL DEPENDS ${out}/app.js)
 install(DIRECTORY ${out}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/web)
+# libFuzzer target, clang only: cmake --preset fuzz; and its CI smoke run (fuzz_smoke.control_api_fuzz)
+hilsim_fuzz(control_api_fuzz SOURCE fuzz/control_api_fuzz.cpp LIBRARY web CORPUS fuzz/corpus)

@@ -5,6 +5,7 @@
 
 #include "common/config.h"
 #include "io/clock.h"
+#include "web/json_text.h"
 #include "math/rotation.h"
 
 namespace hilsim::web {
@@ -12,8 +13,10 @@ namespace {
 
 using json = nlohmann::json;
 
-ApiResponse ok(const std::string& message) { return {200, json{{"ok", true}, {"message", message}}.dump()}; }
-ApiResponse fail(int status, const std::string& message) { return {status, json{{"error", message}}.dump()}; }
+// messages may quote what the client sent: bytes that are not UTF-8 are replaced, not thrown on
+std::string text_of(const json& j) { return json_text(j); }
+ApiResponse ok(const std::string& message) { return {200, text_of(json{{"ok", true}, {"message", message}})}; }
+ApiResponse fail(int status, const std::string& message) { return {status, text_of(json{{"error", message}})}; }
 
 // a number field: absent -> fallback; present but not a finite number in [lo, hi] -> error
 struct Field {
@@ -174,7 +177,7 @@ ApiResponse ControlApi::post(const std::string& target, const std::string& body)
     entry.erase("on");
     runtime::FaultSpec spec;
     try {
-      const ConfigNode node = ConfigNode::load_string(entry.dump(), "request");
+      const ConfigNode node = ConfigNode::load_string(text_of(entry), "request");
       spec = runtime::parse_fault(node, false, -1.0, s->vehicle().model().actuator_count());
     } catch (const ConfigError& e) {
       return fail(400, std::string(e.what()) + " (faults: gps_loss, motor_failure, wind_gust, sensor_noise, " +

@@ -1,5 +1,7 @@
 #include "web/view_model.h"
 
+#include "web/json_text.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -173,7 +175,7 @@ ViewModel::ViewModel(runtime::FrameworkCore& core) : core_(core) {
                         {"cameras", cams}});
   }
   scene["vehicles"] = vehicles;
-  scene_json_ = scene.dump();
+  scene_json_ = json_text(scene);
   const std::size_t n = core.sessions().size();
   last_sim_us_.assign(n, 0);
   last_wall_s_.assign(n, 0);
@@ -290,7 +292,7 @@ std::string ViewModel::state_json() {
                 {"objects", objects},
                 {"texts", texts},
                 {"text_count", text_count_}};
-  return state.dump();
+  return json_text(state);
 }
 
 }  // namespace hilsim::web

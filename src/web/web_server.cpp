@@ -24,6 +24,7 @@
 #include "common/data_dirs.h"
 #include "runtime/camera_service.h"
 #include "web/control_api.h"
+#include "web/json_text.h"
 #include "web/view_model.h"
 
 namespace hilsim::web {
@@ -371,7 +372,7 @@ struct WebServer::Impl {
       // answered synchronously: the connection closes after it
       http::response<http::string_body> res{http::status::bad_request, 11};
       res.set(http::field::content_type, "application/json");
-      res.body() = json{{"error", "bad request: " + ec.message()}}.dump();
+      res.body() = json_text(json{{"error", "bad request: " + ec.message()}});
       res.keep_alive(false);
       res.prepare_payload();
       beast::error_code ignored;
@@ -421,7 +422,7 @@ struct WebServer::Impl {
         return reply(req, 404, "application/json", "{\"error\":\"no such camera\"}");
       }
       if (target.rfind("/api/", 0) == 0)
-        return reply(req, 404, "application/json", json{{"error", "no such endpoint: GET " + target}}.dump());
+        return reply(req, 404, "application/json", json_text(json{{"error", "no such endpoint: GET " + target}}));
       return serve_file(req, target);
     }
     void serve_file(const http::request<http::string_body>& req, std::string target) {

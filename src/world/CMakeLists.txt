@@ -14,4 +14,4 @@ hilsim_library(world
 hilsim_tests(world
   SOURCES test/world_test.cpp test/contact_reaction_test.cpp test/world_flight_test.cpp test/world_sensors_test.cpp test/protocol_test.cpp test/scene_description_test.cpp
   DEPS hilsim::world hilsim_mujoco)
-hilsim_fuzz(world_protocol_fuzz SOURCE fuzz/protocol_fuzz.cpp LIBRARY world)
+hilsim_fuzz(world_protocol_fuzz SOURCE fuzz/protocol_fuzz.cpp LIBRARY world RUNS 200000)

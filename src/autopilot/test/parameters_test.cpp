@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -93,6 +95,37 @@ TEST(ParameterSetTest, FileRoundTripAndErrorsNameTheLine) {
   EXPECT_THROW(other.load_string("MC_ROLL_P 1 2\n"), std::runtime_error);
   EXPECT_THROW(other.load_string("NOT_A_PARAM 1\n"), std::runtime_error);
   EXPECT_THROW(other.load_file("/nonexistent/params.txt"), std::runtime_error);
+}
+
+// saving is write-beside-and-rename: a save that cannot finish leaves the old
+// file as it was and no temporary behind
+TEST(ParameterSetTest, AFailedSaveLeavesTheOldFileWhole) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(HILSIM_BINARY_DIR) / "autopilot_params_atomic";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ParameterSet set = make_set();
+  ASSERT_TRUE(set.set("MC_ROLL_P", 4.5));
+  const std::string path = (dir / "p.params").string();
+  set.save_file(path);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  ASSERT_TRUE(set.set("MC_ROLL_P", 5.5));
+  set.save_file(path);  // replaces it
+  ParameterSet back = make_set();
+  back.load_file(path);
+  EXPECT_FLOAT_EQ(back.get("MC_ROLL_P"), 5.5f);
+  // a directory in the way of the rename: the save fails, says why, and cleans up
+  const std::string blocked = (dir / "blocked").string();
+  fs::create_directories(fs::path(blocked) / "inside");
+  try {
+    set.save_file(blocked);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot replace the parameter file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(blocked + ".tmp"));
+  EXPECT_TRUE(fs::is_directory(blocked));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "io/clock.h"
+#include "mavlink/encoder.h"
+#include "mavlink/messages.h"
 #include "web/test/web_fixture.h"
+#include "web/view_model.h"
 
 namespace hilsim::web {
 namespace {
@@ -38,6 +43,8 @@ TEST(ControlApi, BadInputIsRefusedWithAMessageNamingWhatIsWrong) {
   expect("/api/fault", R"({"vehicle": 0, "fault": "motor_failure"})", 400, "'motor' missing");
   expect("/api/fault", R"({"vehicle": 0, "fault": "gps_loss", "on": "yes"})", 400, "'on' must be");
   expect("/api/fault", R"({"vehicle": 0, "fault": "gps_jump", "offset_m": [1, 2]})", 400, "offset_m");
+  // bytes that are not UTF-8, quoted back in the error: replaced, never thrown on (found by control_api_fuzz)
+  expect("/api/fault", "{\x87vehicle\": 0\xfe}", 400, "JSON");
   expect("/api/fault", R"({"vehicle": 0, "fault": "thrust_loss", "motor": 7})", 400, "motor");
   expect("/api/fault", R"({"vehicle": 0, "fault": "baro_drift", "rate": 1})", 400, "rate");
   expect("/api/drive", R"({"object": "crate"})", 409, "not driven");
@@ -131,6 +138,25 @@ TEST(ControlApi, ScheduledKindsStartNowAndClearEndsThem) {
       200);
   ASSERT_TRUE(rc.wait_for([&] { return s.stats().faults_started == 2; }));
   ASSERT_TRUE(rc.wait_for([&] { return s.view().wind_ned_m_s[1] < 3.0f; })) << "still shifted after its 0.2 s";
+}
+
+// a vehicle's STATUSTEXT is whatever bytes it sent: the page's state stays valid JSON
+TEST(ViewModel, StatusTextsThatAreNotUtf8StayValidJson) {
+  RunningCore rc;
+  ViewModel vm(*rc.core);
+  mavlink::Statustext st;
+  st.severity = 4;
+  const char bad[] = "Battery \xff\xfe low";
+  std::memcpy(st.text.data(), bad, sizeof bad - 1);
+  rc.core->telemetry().observe(mavlink::pack(st, 1, 1, 0), io::monotonic_now_ns());
+  std::string state;
+  ASSERT_TRUE(rc.wait_for([&] {
+    state = vm.state_json();
+    return state.find("Battery") != std::string::npos;
+  })) << state;
+  const json j = json::parse(state, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << state;
+  EXPECT_EQ(j["texts"].back()["text"].get<std::string>(), "Battery \xEF\xBF\xBD\xEF\xBF\xBD low");
 }
 
 TEST(ControlApi, DriveMovesTheObjectByItsCommandedVelocity) {
