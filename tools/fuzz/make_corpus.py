@@ -44,6 +44,17 @@ hil = frame(93, 47, struct.pack("<QQ16fB", 4000, 1, *([0.6] * 4 + [0.0] * 12), 1
 write("src/mavlink", "frames", b"\x10" + heartbeat + arm + hil)
 write("src/mavlink", "frames_signed_path", b"\x11" + heartbeat * 3)
 
+# router: records [link | op << 2][len][bytes]: a GCS heartbeat, the vehicles' heartbeats, a command to vehicle 2
+def rec(link, data):
+    return bytes([link, len(data)]) + data
+
+
+hb2 = frame(0, 50, struct.pack("<IBBBBB", 0, 2, 12, 0, 3, 3), 2, 1)
+hb3 = frame(0, 50, struct.pack("<IBBBBB", 0, 2, 12, 0, 3, 3), 3, 1)
+cmd2 = frame(76, 152, struct.pack("<7fHBBB", 1, 0, 0, 0, 0, 0, 0, 400, 2, 1, 0), 255, 190, 1)
+write("src/router", "heartbeats_and_a_command",
+      rec(0, heartbeat) + rec(1, hb2) + rec(2, hb3) + rec(0, cmd2) + rec(3, hb2) + bytes([0xFD, 0]) + rec(0, cmd2))
+
 # runtime: scenarios (those without a world), faults, servo packets, PX4 link bytes
 for path in sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.yaml"))):
     text = open(path, "rb").read()
