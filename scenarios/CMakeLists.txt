@@ -35,6 +35,11 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/mission_test.sh ${PROJECT_BINARY_DIR} 2 24804 24820)
   set_tests_properties(mission.node_gcs_lossy_link PROPERTIES LABELS "mission;faults" TIMEOUT 200 ENVIRONMENT
                        "IMPAIR={loss_pct: 15, duplicate_pct: 3, reorder_pct: 3, latency_ms: 30, jitter_ms: 20}")
+  # kill -9 one of two hovering autopilots: its vehicle falls (motors off, still stepped), the other holds;
+  # a new autopilot process on the port resumes lockstep and flies it again (scripts/restart_test.sh)
+  add_test(NAME restart.autopilot_killed_mid_flight_and_restarted
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/restart_test.sh ${PROJECT_BINARY_DIR} 24830 24831 24835)
+  set_tests_properties(restart.autopilot_killed_mid_flight_and_restarted PROPERTIES LABELS "faults;mission" TIMEOUT 200)
   # the scenario's faults: list: GPS loss / jamming on one of two vehicles at sim 30 s, its
   # failsafe lands and disarms it, the other flies on (scripts/fault_test.sh)
   add_test(NAME faults.gps_loss_lands_one_vehicle_only

@@ -154,7 +154,9 @@ void VehicleSession::on_link_up() {
   log("autopilot link up (%s, %s)", to_string(config_.link.kind), to_string(options_.sync));
   switch (options_.sync) {
     case SyncMode::kLockstep:
-      // step freely until the first actuator message (PX4 waits for HIL_SENSOR to start)
+      // step freely until the first actuator message (PX4 waits for HIL_SENSOR to start),
+      // at the warm-up pace (not the real-time pace of a vehicle whose autopilot was gone)
+      stop_free_running();
       lockstep_.link_up();
       start_free_running(lockstep_.free_run_period_ns());
       set_state(lockstep_.state(), "waiting for the first actuator message");
@@ -175,6 +177,13 @@ void VehicleSession::on_link_down() {
   held_ = sim::ActuatorInput{};  // a lost autopilot leaves the motors off
   lockstep_.link_down();
   set_state(LinkState::kWaiting, "autopilot link down");
+  if (options_.sync == SyncMode::kLockstep && !finished()) {
+    // the vehicle does not freeze where its autopilot died: it goes on at
+    // real-time pace with the motors off (falls, lands, lies there) until an
+    // autopilot connects again and lockstep resumes from there
+    log("stepping on at real-time pace with the motors off until an autopilot connects");
+    start_free_running(exchange_period_ns_);
+  }
 }
 
 void VehicleSession::start_free_running(TimeNs period) {
