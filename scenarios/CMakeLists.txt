@@ -40,6 +40,10 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   add_test(NAME restart.autopilot_killed_mid_flight_and_restarted
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/restart_test.sh ${PROJECT_BINARY_DIR} 24830 24831 24835)
   set_tests_properties(restart.autopilot_killed_mid_flight_and_restarted PROPERTIES LABELS "faults;mission" TIMEOUT 200)
+  # hilsim-world killed and started again mid-run: the core steps on without contacts, then gets its vehicle back
+  add_test(NAME restart.world_process_killed_and_restarted
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_restart_test.sh ${PROJECT_BINARY_DIR} 24862)
+  set_tests_properties(restart.world_process_killed_and_restarted PROPERTIES LABELS "faults;world" TIMEOUT 120)
   # the scenario's faults: list: GPS loss / jamming on one of two vehicles at sim 30 s, its
   # failsafe lands and disarms it, the other flies on (scripts/fault_test.sh)
   add_test(NAME faults.gps_loss_lands_one_vehicle_only

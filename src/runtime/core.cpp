@@ -434,10 +434,11 @@ void FrameworkCore::print_summary(std::FILE* out) const {
       if (const RemoteWorldLink* r = s->remote_world()) {
         const RemoteWorldStats& rs = r->stats();
         const double n = static_cast<double>(rs.reactions);
-        std::fprintf(out, " (round trip %.1f us, server %.2f us, %llu timeouts, %llu rejected)",
+        std::fprintf(out, " (round trip %.1f us, server %.2f us, %llu timeouts, %llu rejected, lost %llu, back %llu)",
                      n > 0 ? static_cast<double>(rs.round_trip_ns_total) / n / 1000.0 : 0.0,
                      n > 0 ? static_cast<double>(rs.server_ns_total) / n / 1000.0 : 0.0,
-                     static_cast<unsigned long long>(rs.timeouts), static_cast<unsigned long long>(rs.rejected));
+                     static_cast<unsigned long long>(rs.timeouts), static_cast<unsigned long long>(rs.rejected),
+                     static_cast<unsigned long long>(rs.lost), static_cast<unsigned long long>(rs.reconnects));
       }
       std::fprintf(out, "\n");
     }

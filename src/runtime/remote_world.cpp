@@ -74,6 +74,9 @@ std::unique_ptr<RemoteWorldLink> connect_vehicle(const std::string& control_addr
     close(ctl);
     const int fd = connected_udp(host, created->channel_port);
     std::unique_ptr<RemoteWorldLink> link(new RemoteWorldLink(fd, h->vehicle, reply_timeout_s, 0.0));
+    link->host_ = host;
+    link->control_port_ = port;
+    link->request_ = request;
     // the world's top surface under the start (asked from high above), before
     // the vehicle is put on it
     const Vec3 above(request.p_ned_m.x(), request.p_ned_m.y(), -500.0);
@@ -158,6 +161,49 @@ RemoteWorldLink::RemoteWorldLink(int fd, std::uint16_t id, double timeout_s, dou
 
 RemoteWorldLink::~RemoteWorldLink() {
   if (fd_ >= 0) close(fd_);
+  if (control_fd_ >= 0) close(control_fd_);
+}
+
+void RemoteWorldLink::try_reconnect() {
+  const TimeNs now = io::monotonic_now_ns();
+  if (now >= next_retry_ns_) {
+    next_retry_ns_ = now + kRetryPeriodNs;
+    if (control_fd_ < 0) {
+      try {
+        control_fd_ = connected_udp(host_, control_port_);
+      } catch (const std::runtime_error&) {
+        return;  // the next second
+      }
+    }
+    std::uint8_t out[p::kMaxDatagram];
+    const std::size_t n = p::encode(out, 1, request_);
+    if (n > 0) (void)send(control_fd_, out, n, 0);
+  }
+  if (control_fd_ < 0) return;
+  std::uint8_t in[p::kMaxDatagram + 1];
+  for (;;) {
+    const ssize_t k = recv(control_fd_, in, sizeof in, 0);
+    if (k <= 0) return;  // nothing yet (or refused: nobody listens); never waits
+    const auto h = p::decode_header(in, static_cast<std::size_t>(k));
+    if (!h || h->seq != 1 || h->type != p::Type::kVehicleCreated) continue;
+    const auto created = p::decode_vehicle_created(in, static_cast<std::size_t>(k));
+    if (!created) continue;
+    int fd = -1;
+    try {
+      fd = connected_udp(host_, created->channel_port);
+    } catch (const std::runtime_error&) {
+      return;
+    }
+    close(fd_);
+    fd_ = fd;
+    id_ = h->vehicle;
+    close(control_fd_);
+    control_fd_ = -1;
+    lost_ = false;
+    timeouts_in_a_row_ = 0;
+    ++stats_.reconnects;
+    return;
+  }
 }
 
 std::optional<double> RemoteWorldLink::raycast(const Vec3& origin, const Vec3& dir, double max_range_m) const {
@@ -168,6 +214,10 @@ std::optional<double> RemoteWorldLink::raycast(const Vec3& origin, const Vec3& d
 void RemoteWorldLink::exchange(TimeNs t_ns, const sim::RigidBodyState& x, bool wait) {
   event_count_ = 0;
   sensors_updated_ = false;
+  if (lost_) {
+    try_reconnect();
+    if (lost_) return;  // no world: no contacts, no wait
+  }
   p::Pose pose{t_ns, x.p_ned_m, x.v_ned_m_s, x.q_ned_body, x.omega_body_rad_s};
   std::uint8_t out[p::kMaxDatagram];
   const std::size_t n = p::encode(out, ++seq_, id_, pose);
@@ -244,11 +294,20 @@ void RemoteWorldLink::receive(std::uint32_t want_seq, bool wait) {
     const TimeNs now = io::monotonic_now_ns();
     if (now >= deadline) {
       ++stats_.timeouts;
+      if (++timeouts_in_a_row_ >= kLostAfterTimeouts && !host_.empty()) {
+        // gone: step on without it (no reaction, no contacts) and ask for the vehicle again
+        lost_ = true;
+        ++stats_.lost;
+        wrench_ = sim::ExternalWrench{};
+        contacts_ = 0;
+        next_retry_ns_ = now;
+      }
       break;
     }
     pollfd pfd{fd_, POLLIN, 0};
     (void)poll(&pfd, 1, static_cast<int>((deadline - now) / kNsPerMs) + 1);
   }
+  if (got) timeouts_in_a_row_ = 0;
   if (wait && got) stats_.round_trip_ns_total += static_cast<std::uint64_t>(io::monotonic_now_ns() - t0);
 }
 

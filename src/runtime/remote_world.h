@@ -10,6 +10,15 @@
 // hidden), so the run does not depend on the wall clock; in real-time modes
 // it never waits and applies the newest reaction that has arrived.
 //
+// A world that stops answering (its process killed, the host gone) is
+// declared lost after kLostAfterTimeouts timeouts in a row: the vehicle then
+// steps on without contacts, without waiting (the ground stays where it was
+// last reported), and the link asks the control port for its vehicle again
+// once a second, without blocking; a world that answers (the same server
+// after a stall, or a new hilsim-world on the address) gets the vehicle back
+// and lockstep waits resume. lost() and the lost/reconnects counters tell
+// the session, which logs both.
+//
 // The link is also the vehicle's sim::WorldQuery: the ground below is the
 // one the world reported for the last pose, and rays meet that ground as a
 // level plane (obstacles are the world's business: its contacts and world
@@ -32,6 +41,7 @@ namespace hilsim::runtime {
 
 struct RemoteWorldStats {
   RelaxedCounter poses_sent, reactions, timeouts, stale, rejected, events, sensors;
+  RelaxedCounter lost, reconnects;  // the world declared lost / got back
   RelaxedCounter round_trip_ns_total;  // lockstep waits, summed
   RelaxedCounter server_ns_total;  // what the world reported spending
 };
@@ -39,6 +49,8 @@ struct RemoteWorldStats {
 class RemoteWorldLink final : public sim::WorldQuery {
  public:
   static constexpr int kMaxEvents = 32;
+  static constexpr int kLostAfterTimeouts = 3;
+  static constexpr TimeNs kRetryPeriodNs = kNsPerS;
   ~RemoteWorldLink() override;
   RemoteWorldLink(const RemoteWorldLink&) = delete;
   RemoteWorldLink& operator=(const RemoteWorldLink&) = delete;
@@ -56,6 +68,8 @@ class RemoteWorldLink final : public sim::WorldQuery {
   const world::WorldSensorOutputs& sensors() const { return sensors_; }
   const RemoteWorldStats& stats() const { return stats_; }
   std::uint16_t vehicle_id() const { return id_; }
+  // no answer from the world (see above): stepping without it, reconnecting
+  bool lost() const { return lost_; }
 
   double ground_z_ned_m(double, double) const override { return ground_z_; }
   double ground_z_below_ned_m(const Vec3&) const override { return ground_z_; }
@@ -66,10 +80,19 @@ class RemoteWorldLink final : public sim::WorldQuery {
                                                           double, double);
   RemoteWorldLink(int fd, std::uint16_t id, double timeout_s, double ground_z);
   void receive(std::uint32_t want_seq, bool wait);
+  void try_reconnect();
   void on_datagram(const std::uint8_t* d, std::size_t n, std::uint32_t want_seq, bool* got);
 
   int fd_;
   std::uint16_t id_;
+  // for asking again after a loss
+  std::string host_;
+  std::uint16_t control_port_ = 0;
+  world::proto::CreateVehicle request_;
+  bool lost_ = false;
+  int timeouts_in_a_row_ = 0;
+  int control_fd_ = -1;
+  TimeNs next_retry_ns_ = 0;
   double timeout_s_;
   std::uint32_t seq_ = 0;
   double ground_z_;

@@ -612,6 +612,15 @@ void VehicleSession::step_vehicle() {
     const sim::RigidBodyState& st = vehicle_->truth().state;
     // lockstep waits for the world's answer to this pose: no wall-clock dependence
     remote_->exchange(vehicle_->time_ns(), st, options_.sync == SyncMode::kLockstep);
+    if (remote_->lost() != remote_lost_) {
+      remote_lost_ = remote_->lost();
+      if (remote_lost_)
+        log("world lost: no reaction for %d steps; stepping on without contacts, asking for the vehicle again "
+            "every second (sim t=%.3f s)",
+            RemoteWorldLink::kLostAfterTimeouts, ns_to_s(vehicle_->time_ns()));
+      else
+        log("world back: the vehicle's channel answers again (sim t=%.3f s)", ns_to_s(vehicle_->time_ns()));
+    }
     if (remote_->contacts() > 0) ++stats_.contact_steps;
     for (int i = 0; i < remote_->event_count(); ++i) note_collision(remote_->event(i));
     if (remote_->sensors_updated()) emit_world_outputs(remote_sensors_, remote_->sensors());

@@ -262,6 +262,7 @@ class VehicleSession final : private AutopilotLinkListener {
   void emit_world_outputs(const world::WorldSensorsConfig& c, const world::WorldSensorOutputs& o);
   void note_collision(const world::CollisionEvent& ev);
   std::unique_ptr<RemoteWorldLink> remote_;
+  bool remote_lost_ = false;
   CameraService* cameras_ = nullptr;
   std::unique_ptr<CameraMavlink> camera_mavlink_;
   std::vector<CameraControl> camera_control_;  // per camera, refilled at each step
