@@ -6,6 +6,9 @@
 # truth), while uav2 holds its altitude throughout. Then a new autopilot
 # process takes uav1's port: lockstep resumes, and a ground station arms it
 # and takes it off again. Two GCS ports: one per vehicle's scripted GCS.
+# At the end the core is stopped with SIGTERM: its tlog and timing logs,
+# through the autopilot's crash, must be complete and readable (the tlog
+# parses frame by frame, `hilsim report` reads the timing logs).
 #   scripts/restart_test.sh BUILD_DIR GCS_PORT_A GCS_PORT_B BASE_PORT
 set -uo pipefail
 build=$1 gcs_a=$2 gcs_b=$3 base=$4
@@ -27,7 +30,7 @@ ap() {  # ap INSTANCE LOG
   "$build/apps/hilsim-autopilot" -i "$1" --hil "tcp:127.0.0.1:$((base + $1))" --gcs none --offboard none \
     --params none --quiet 2> "$2" &
 }
-"$build/apps/hilsim" run "$work/scenario.yaml" --timing-log "$work/t" > "$work/core.txt" 2> "$work/core.log" &
+"$build/apps/hilsim" run "$work/scenario.yaml" --timing-log "$work/t" --tlog "$work/run.tlog" > "$work/core.txt" 2> "$work/core.log" &
 core=$!
 pids+=("$core")
 ap 0 "$work/ap0.log"; ap0=$!; pids+=("$ap0")
@@ -48,8 +51,27 @@ node "$root/tools/gcs/takeoff_hold.js" --port "$gcs_a" --sysid 1 --settle 3 --ho
 echo "uav1 after:   $(cat "$work/again1.json")"
 wait "$hold2" || fail "uav2 did not hold: $(cat "$work/hold2.json")"
 echo "uav2 through: $(cat "$work/hold2.json")"
-kill -INT "$core"
+kill -TERM "$core"
 wait "$core" 2>/dev/null
+# the tlog: 8-byte big-endian microsecond stamps, each followed by one whole MAVLink frame
+python3 - "$work/run.tlog" <<'PY' || status=1
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+at, frames, last, systems = 0, 0, 0, set()
+while at < len(data):
+    if at + 10 > len(data): sys.exit(f"tlog: cut off at byte {at} of {len(data)}")
+    (stamp,) = struct.unpack(">Q", data[at:at + 8])
+    magic, n = data[at + 8], data[at + 9]
+    size = (12 + n + (13 if data[at + 10] & 1 else 0)) if magic == 0xFD else (8 + n)
+    if magic not in (0xFD, 0xFE) or at + 8 + size > len(data): sys.exit(f"tlog: no whole frame at byte {at}")
+    if stamp < last: sys.exit(f"tlog: time goes back at frame {frames}")
+    systems.add(data[at + 8 + (5 if magic == 0xFD else 3)])
+    last, frames, at = stamp, frames + 1, at + 8 + size
+print(f"tlog: {frames} frames, whole, in time order, from systems {sorted(systems)}")
+sys.exit(0 if frames > 1000 and {1, 2} <= systems else 1)
+PY
+"$build/apps/hilsim" report "$work/t" --out "$work/report" > "$work/report.txt" 2>&1 || { echo "hilsim report could not read the timing logs"; cat "$work/report.txt"; status=1; }
+sed -n 1,6p "$work/report.txt"
 grep -E "\[uav1\] .*(link down|link up|lockstep engaged|real-time pace)" "$work/core.log"
 [ "$(grep -c "\[uav1\] .*(autopilot link down)" "$work/core.log")" -ge 1 ] || fail "the core did not see uav1's autopilot go"
 [ "$(grep -c "\[uav1\] .*lockstep engaged" "$work/core.log")" -ge 2 ] || fail "lockstep did not resume on uav1"

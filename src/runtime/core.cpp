@@ -4,7 +4,10 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <thread>
 
 #include "io/clock.h"
@@ -78,6 +81,18 @@ std::shared_ptr<world::World> make_world(const Scenario& sc, std::vector<sim::Co
 FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options)
     : scenario_(scenario), options_(options) {
   const TimeNs t_build_ns = io::monotonic_now_ns();
+  if (!options_.timing_dir.empty()) {
+    // found out now, not after an hour of flying
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(options_.timing_dir, ec);
+    const fs::path probe = fs::path(options_.timing_dir) / ".hilsim-write-test";
+    std::FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "w");
+    if (!f || std::fclose(f) != 0)
+      throw ConfigError("--timing-log " + options_.timing_dir +
+                        ": cannot write there: " + (ec ? ec.message() : std::string(std::strerror(errno))));
+    fs::remove(probe, ec);
+  }
   SessionOptions so;
   so.speed = options_.speed.value_or(scenario_.speed);
   so.duration_s = options_.duration_s.value_or(scenario_.duration_s);
@@ -357,13 +372,22 @@ void FrameworkCore::stop() {
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
   run_cpu_s_ = process_cpu_s() - cpu_at_start_s_;
   if (!options_.timing_dir.empty()) {
-    mkdir(options_.timing_dir.c_str(), 0755);
+    // one file that cannot be written (a full disk) does not cost the others
+    auto attempt = [&](auto&& write) {
+      try {
+        write();
+      } catch (const std::exception& e) {
+        ++log_errors_;
+        std::fprintf(stderr, "hilsim: %s; the other logs are still written\n", e.what());
+      }
+    };
     for (auto& s : sessions_) {
-      s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv");
-      s->truth_track().write_csv(options_.timing_dir + "/truth_" + s->name() + ".csv");
-      if (scenario_.has_world) write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts());
+      attempt([&] { s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv"); });
+      attempt([&] { s->truth_track().write_csv(options_.timing_dir + "/truth_" + s->name() + ".csv"); });
+      if (scenario_.has_world)
+        attempt([&] { write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts()); });
     }
-    if (cameras_) cameras_->write_timing_csv(options_.timing_dir);
+    if (cameras_) attempt([&] { cameras_->write_timing_csv(options_.timing_dir); });
   }
 }
 

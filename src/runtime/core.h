@@ -93,6 +93,7 @@ class FrameworkCore {
   bool started_ = false, stopped_ = false;
   TimeNs t_start_ns_ = 0;
   double wall_s_ = 0;
+  int log_errors_ = 0;  // timing-log files that could not be written
   double build_s_ = 0;  // the constructor: vehicles built, links bound (start-up time)
   double cpu_at_start_s_ = 0, run_cpu_s_ = 0;  // the process's CPU, from start() to stop()
 };

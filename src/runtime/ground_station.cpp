@@ -1,5 +1,6 @@
 #include "runtime/ground_station.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "io/clock.h"
@@ -14,7 +15,12 @@ constexpr std::size_t kMaxFramesPerPass = 1024;  // per vehicle: one chatty auto
 GroundStation::GroundStation(GroundStationOptions options) : options_(std::move(options)), hub_(router_) {
   if (!options_.tlog.empty()) tlog_ = std::make_unique<router::TlogWriter>(options_.tlog);
   router_.set_tap([this](const router::Link&, const mavlink::Frame& f) {
-    if (tlog_) tlog_->write(f, router::unix_time_us());
+    if (tlog_ && !tlog_->failed()) {
+      tlog_->write(f, router::unix_time_us());
+      if (tlog_->failed())
+        std::fprintf(stderr, "hilsim: %s; the run goes on without the tlog (%llu frames in it)\n",
+                     tlog_->error().c_str(), static_cast<unsigned long long>(tlog_->frames()));
+    }
     if (board_) board_->observe(f, io::monotonic_now_ns());
   });
 }
@@ -51,7 +57,9 @@ void GroundStation::start() {
       wake_shards();
     }
     pass();  // route what is left
-    if (tlog_) tlog_->flush();
+    if (tlog_ && !tlog_->failed() && !tlog_->flush())
+      std::fprintf(stderr, "hilsim: %s (%llu frames in it)\n", tlog_->error().c_str(),
+                   static_cast<unsigned long long>(tlog_->frames()));
   });
 }
 

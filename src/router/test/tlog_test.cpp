@@ -41,5 +41,19 @@ TEST(Tlog, BigEndianTimestampThenRawFrame) {
   std::remove(path.c_str());
 }
 
+// a full disk (/dev/full refuses every write with ENOSPC): the writer says why
+// once and stops, never throws, and counts what it could not keep
+TEST(Tlog, AFullDiskStopsTheLogWithAReason) {
+  TlogWriter w("/dev/full");
+  const std::uint8_t payload[9] = {0, 0, 0, 0, 2, 12, 0, 3, 3};
+  const mavlink::Frame hb = mavlink::encode_frame(0, payload, 9, 1, 1, 0);
+  for (int i = 0; i < 20000; ++i) w.write(hb, 1);
+  EXPECT_FALSE(w.flush());
+  ASSERT_TRUE(w.failed());
+  EXPECT_NE(w.error().find("'/dev/full' failed: No space left on device"), std::string::npos) << w.error();
+  EXPECT_GT(w.errors(), 0u);
+  EXPECT_EQ(w.frames() + w.errors(), 20000u);
+}
+
 }  // namespace
 }  // namespace hilsim::router

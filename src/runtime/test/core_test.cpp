@@ -231,6 +231,20 @@ TEST(FrameworkCore, FifteenVehiclesInLockstep) {
 namespace hilsim::runtime {
 namespace {
 
+// a timing-log directory that cannot be written is refused before the run, not after it
+TEST(FrameworkCore, AnUnwritableTimingLogDirectoryIsRefusedAtTheStart) {
+  RunOptions opts;
+  opts.quiet = true;
+  opts.timing_dir = "/dev/full/logs";
+  try {
+    FrameworkCore core(parse_scenario(fleet_yaml(1, 1.0), "t.yaml"), opts);
+    FAIL() << "expected an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--timing-log /dev/full/logs: cannot write there"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FrameworkCore, TimingLogFeedsTheReport) {
   const std::string dir = ::testing::TempDir() + "/hilsim_timing_" + std::to_string(getpid());
   RunOptions opts;
