@@ -44,6 +44,11 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
   add_test(NAME restart.world_process_killed_and_restarted
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_restart_test.sh ${PROJECT_BINARY_DIR} 24862)
   set_tests_properties(restart.world_process_killed_and_restarted PROPERTIES LABELS "faults;world" TIMEOUT 120)
+  # MAVLink 2 signing on the GCS link: a signing node-mavlink GCS is answered, signed; its unsigned request is
+  # rejected and counted; a key file others can read is refused (scripts/signing_test.sh)
+  add_test(NAME security.signed_ground_station_link
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/signing_test.sh ${PROJECT_BINARY_DIR} 24840 24845)
+  set_tests_properties(security.signed_ground_station_link PROPERTIES LABELS "security;mission" TIMEOUT 120)
   # the scenario's faults: list: GPS loss / jamming on one of two vehicles at sim 30 s, its
   # failsafe lands and disarms it, the other flies on (scripts/fault_test.sh)
   add_test(NAME faults.gps_loss_lands_one_vehicle_only

@@ -5,6 +5,7 @@
 
 #include "io/clock.h"
 #include "io/tcp.h"
+#include "router/tlog.h"
 
 namespace hilsim::router {
 namespace {
@@ -21,6 +22,20 @@ void add_counters(mavlink::ParserCounters& sum, const mavlink::ParserCounters& c
 
 }  // namespace
 
+bool EndpointLink::send_frame(const mavlink::Frame& frame) {
+  const mavlink::Frame* out = &frame;
+  mavlink::Frame signed_frame;
+  if (signing && signing->config().sign_outgoing) {
+    if (!signing->sign(frame, unix_time_us(), signed_frame)) return false;  // counted: cannot be signed
+    out = &signed_frame;
+  }
+  if (tx_impaired) {
+    tx_impaired->push(*out);  // the link took it; the air may lose it
+    return true;
+  }
+  return endpoint_->send(out->data(), out->size());
+}
+
 EndpointHub::~EndpointHub() {
   for (auto& a : attached_) {
     if (a->link) router_.remove_link(*a->link);
@@ -32,6 +47,10 @@ EndpointLink& EndpointHub::make_link(Attached& a, io::Endpoint& ep, const std::s
   auto link = std::make_unique<EndpointLink>(name, ep);
   link->in_filter = a.options.in_filter;
   link->out_filter = a.options.out_filter;
+  if (a.options.signing.any()) {
+    link->signing = std::make_unique<LinkSigning>(a.options.signing);
+    link->parser.set_signature_verifier(&link->signing->verifier());
+  }
   if (a.options.impair_out.any())
     link->tx_impaired = std::make_unique<ImpairedPath>(
         ep.reactor(), a.options.impair_out, [&ep](const mavlink::Frame& f, TimeNs) { ep.send(f.data(), f.size()); });
@@ -74,6 +93,7 @@ void EndpointHub::on_bytes(Attached& a, io::Endpoint& from, const std::uint8_t* 
   }
   if (!link) return;
   const TimeNs rx_ns = io::monotonic_now_ns();
+  if (link->signing) link->signing->advance_time(unix_time_us());  // a new stream may not replay old frames
   link->parser.feed(data, len, [&](const mavlink::Frame& f) {
     if (link->rx_impaired)
       link->rx_impaired->push(f);
@@ -156,6 +176,18 @@ std::string EndpointHub::format_stats() const {
     if (a->link) {
       impaired("in", a->link->rx_impaired.get());
       impaired("out", a->link->tx_impaired.get());
+      if (const LinkSigning* sg = a->link->signing.get()) {
+        const mavlink::SignatureCounters& v = sg->verifier().counters();
+        std::snprintf(line, sizeof line,
+                      "  %-20s signed (%s): in %llu accepted, %llu unsigned rejected, %llu bad signature, %llu "
+                      "replayed; out %llu signed, %llu unsignable\n",
+                      "", sg->config().require ? "required" : "optional", static_cast<unsigned long long>(v.accepted),
+                      static_cast<unsigned long long>(v.unsigned_rejected),
+                      static_cast<unsigned long long>(v.bad_signature), static_cast<unsigned long long>(v.replayed),
+                      static_cast<unsigned long long>(sg->counters().signed_out),
+                      static_cast<unsigned long long>(sg->counters().unsignable));
+        out += line;
+      }
     }
   }
   return out;

@@ -19,6 +19,7 @@
 #include "io/endpoint.h"
 #include "mavlink/parser.h"
 #include "router/link_impairment.h"
+#include "router/link_signing.h"
 #include "router/router.h"
 
 namespace hilsim::router {
@@ -27,19 +28,15 @@ namespace hilsim::router {
 class EndpointLink final : public Link {
  public:
   EndpointLink(std::string name, io::Endpoint& endpoint) : Link(std::move(name)), endpoint_(&endpoint) {}
-  bool send_frame(const mavlink::Frame& frame) override {
-    if (tx_impaired) {
-      tx_impaired->push(frame);  // the link took it; the air may lose it
-      return true;
-    }
-    return endpoint_->send(frame.data(), frame.size());
-  }
+  bool send_frame(const mavlink::Frame& frame) override;
   std::string description() const override { return endpoint_->description(); }
   io::Endpoint& endpoint() const { return *endpoint_; }
   mavlink::Parser parser;
   // link impairments (router/link_impairment.h), when configured: frames to
   // the endpoint / from it pass through these
   std::unique_ptr<ImpairedPath> tx_impaired, rx_impaired;
+  // MAVLink 2 signing on this link (router/link_signing.h), when configured
+  std::unique_ptr<LinkSigning> signing;
 
  private:
   io::Endpoint* endpoint_;
@@ -49,6 +46,7 @@ struct AttachOptions {
   Filter in_filter, out_filter;
   ImpairmentConfig impair_in;  // frames from the endpoint to the router
   ImpairmentConfig impair_out;  // frames from the router to the endpoint
+  SigningConfig signing;  // key file, require, sign_outgoing
 };
 
 class EndpointHub {

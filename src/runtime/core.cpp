@@ -231,6 +231,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   auto attach = [&](const RouterEndpointConfig& e, router::AttachOptions a) {
     a.impair_in = e.impair.in;
     a.impair_out = e.impair.out;
+    a.signing = e.signing;
     if (!options_.quiet && (a.impair_in.any() || a.impair_out.any()))
       std::fprintf(stderr, "hilsim: endpoint %s impaired: in %s; out %s\n", e.spec.c_str(),
                    a.impair_in.describe().c_str(), a.impair_out.describe().c_str());
@@ -253,7 +254,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         // a companion hears its own vehicle only, as PX4's offboard link
         router::AttachOptions a;
         a.out_filter.allow_source(static_cast<std::uint8_t>(s->config().sysid));
-        attach({s->config().companion, s->config().companion_impair}, a);
+        attach({s->config().companion, s->config().companion_impair, s->config().companion_signing}, a);
       }
     }
   build_s_ = ns_to_s(io::monotonic_now_ns() - t_build_ns);

@@ -101,7 +101,13 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
     std::fprintf(stderr, "hilsim run: error: %s\n", e.what());
     return 2;
   }
-  // signals go to a watcher thread; every other thread has them blocked
+  // signals go to a watcher thread; every other thread has them blocked. A
+  // shell starts background jobs with SIGINT ignored, and an ignored signal
+  // that arrives before it is blocked is lost: `hilsim run ... & kill -INT $!`
+  // would never stop it. Taken back to the default first (before the block,
+  // a Ctrl-C simply ends the process; after it, the run stops cleanly).
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);

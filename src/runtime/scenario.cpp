@@ -134,13 +134,34 @@ std::string parse_endpoint_spec_text(const ConfigNode& node) {
   return spec;
 }
 
-// a spec string, or {endpoint: SPEC, impair: {...}}
+router::SigningConfig parse_signing(const ConfigNode& n) {
+  router::SigningConfig c;
+  if (!n.defined()) return c;
+  if (!n.is_map()) n.fail("expected a map such as {key_file: gcs.key, require: true}");
+  n.expect_keys({"key_file", "require", "sign_outgoing", "link_id"});
+  std::filesystem::path key = n.required("key_file").as<std::string>();
+  if (key.is_relative()) key = std::filesystem::path(n.file()).parent_path() / key;
+  c.key_file = key.string();
+  c.require = n.get_bool("require", c.require);
+  c.sign_outgoing = n.get_bool("sign_outgoing", c.sign_outgoing);
+  c.link_id = static_cast<std::uint8_t>(n.get_int("link_id", 0, 0, 255));
+  // a bad key is a bad scenario: found now, with the file named
+  try {
+    (void)router::load_signing_key(c.key_file, c.link_id);
+  } catch (const std::runtime_error& e) {
+    n["key_file"].fail(e.what());
+  }
+  return c;
+}
+
+// a spec string, or {endpoint: SPEC, impair: {...}, signing: {...}}
 RouterEndpointConfig parse_router_endpoint(const ConfigNode& node, std::uint64_t default_seed) {
   RouterEndpointConfig e;
   if (node.is_map()) {
-    node.expect_keys({"endpoint", "impair"});
+    node.expect_keys({"endpoint", "impair", "signing"});
     e.spec = parse_endpoint_spec_text(node.required("endpoint"));
     e.impair = parse_impairments(node["impair"], default_seed);
+    e.signing = parse_signing(node["signing"]);
   } else {
     e.spec = parse_endpoint_spec_text(node);
   }
@@ -238,7 +259,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     sc.world.latitude_deg = sc.origin.lat_deg;  // where the sun is
   }
   sc.ground_stations = parse_endpoint_list(root["ground_stations"], sc.seed, 100);
-  if (!root.has("ground_stations")) sc.ground_stations.push_back({"udp:127.0.0.1:14550", {}});
+  if (!root.has("ground_stations")) sc.ground_stations.push_back({"udp:127.0.0.1:14550", {}, {}});
   sc.endpoints = parse_endpoint_list(root["endpoints"], sc.seed, 200);
 
   const ConfigNode vehicles = root.required("vehicles");
@@ -280,6 +301,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         const RouterEndpointConfig e = parse_router_endpoint(v["companion"], sc.seed * 1000 + 300 + vc.instance);
         vc.companion = e.spec;
         vc.companion_impair = e.impair;
+        vc.companion_signing = e.signing;
       } else if (v.has("companion")) {
         vc.companion = v["companion"].as<std::string>();
       }

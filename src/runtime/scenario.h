@@ -18,6 +18,7 @@
 #include "common/config.h"
 #include "render/camera_model.h"
 #include "router/link_impairment.h"
+#include "router/link_signing.h"
 #include "runtime/fault_schedule.h"
 #include "world/world_config.h"
 
@@ -72,10 +73,13 @@ struct LinkImpairments {
 };
 
 // a ground station or extra router endpoint: a spec string, or
-// {endpoint: SPEC, impair: {...}}
+// {endpoint: SPEC, impair: {...}, signing: {key_file: PATH, require: true,
+// sign_outgoing: false, link_id: 0}} (router/link_signing.h; the key file's
+// path is relative to the scenario file)
 struct RouterEndpointConfig {
   std::string spec;
   LinkImpairments impair;
+  router::SigningConfig signing;
 };
 
 struct VehicleConfig {
@@ -90,7 +94,8 @@ struct VehicleConfig {
   ConfigNode world_sensors;  // world::read_world_sensors_config (needs a world)
   std::vector<render::CameraConfig> cameras;  // render/camera_model.h (needs a world)
   std::string companion;  // endpoint spec; default udp:127.0.0.1:14540+N
-  LinkImpairments companion_impair;  // companion: {endpoint: SPEC, impair: {...}}
+  LinkImpairments companion_impair;  // companion: {endpoint: SPEC, impair: {...}, signing: {...}}
+  router::SigningConfig companion_signing;
   std::vector<FaultSpec> faults;  // the scenario's `faults:` for this vehicle (runtime/fault_schedule.h)
 };
 

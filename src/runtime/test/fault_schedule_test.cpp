@@ -1,6 +1,10 @@
 #include "runtime/fault_schedule.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include <string>
 #include <vector>
@@ -190,6 +194,44 @@ ground_stations:
       error_of(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss_pct: 101}}]\n").find("loss_pct"),
       std::string::npos);
   EXPECT_NE(error_of(v + "ground_stations: [{impair: {loss_pct: 1}}]\n").find("endpoint"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+TEST(Scenario, SignedEndpointsNameTheirKeyAndABadKeyIsRefusedAtLoad) {
+  const std::string dir = ::testing::TempDir() + "/hilsim_scenario_signing";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/gcs.key") << "my passphrase\n";
+  ::chmod((dir + "/gcs.key").c_str(), 0600);
+  std::ofstream(dir + "/open.key") << "my passphrase\n";
+  ::chmod((dir + "/open.key").c_str(), 0644);
+  const std::string yaml = R"(
+vehicles:
+  - {name: a, companion: {endpoint: "udp:127.0.0.1:14540", signing: {key_file: gcs.key}}}
+ground_stations:
+  - {endpoint: "udp:127.0.0.1:14550", signing: {key_file: gcs.key, sign_outgoing: true, link_id: 2}}
+)";
+  const Scenario sc = parse_scenario(yaml, dir + "/s.yaml");
+  EXPECT_EQ(sc.ground_stations[0].signing.key_file, dir + "/gcs.key") << "relative to the scenario file";
+  EXPECT_TRUE(sc.ground_stations[0].signing.require);
+  EXPECT_TRUE(sc.ground_stations[0].signing.sign_outgoing);
+  EXPECT_EQ(sc.ground_stations[0].signing.link_id, 2);
+  EXPECT_TRUE(sc.vehicles[0].companion_signing.any());
+  try {
+    parse_scenario(
+        "vehicles:\n  - {name: a}\nground_stations:\n  - {endpoint: \"udp:127.0.0.1:1\", signing: "
+        "{key_file: open.key}}\n",
+        dir + "/s.yaml");
+    FAIL() << "expected an error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("s.yaml:4:"), std::string::npos) << m;
+    EXPECT_NE(m.find("chmod 600"), std::string::npos) << m;
+  }
 }
 
 }  // namespace
