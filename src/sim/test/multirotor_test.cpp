@@ -291,15 +291,25 @@ TEST(Multirotor, RejectsBadParametersAndSteps) {
 namespace hilsim::sim {
 namespace {
 
-TEST(Multirotor, AFailedRotorStopsAndStaysStoppedUntilReset) {
-  Multirotor m(
-      read_multirotor_params(hilsim::ConfigNode::load_file(find_model_preset("x500", default_model_search_path()))));
+// an x500 at 10 m with every motor at 0.73 (about hover), for the fault tests
+struct HoveringX500 {
+  Multirotor m{
+      read_multirotor_params(hilsim::ConfigNode::load_file(find_model_preset("x500", default_model_search_path())))};
   RigidBodyState x;
-  x.p_ned_m = Vec3(0, 0, -10);
-  m.reset(x);
   ActuatorInput u;
-  u.armed = true;
-  for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+  HoveringX500() {
+    x.p_ned_m = Vec3(0, 0, -10);
+    m.reset(x);
+    u.armed = true;
+    for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+  }
+};
+
+TEST(Multirotor, AFailedRotorStopsAndStaysStoppedUntilReset) {
+  HoveringX500 h;
+  Multirotor& m = h.m;
+  const RigidBodyState& x = h.x;
+  const ActuatorInput& u = h.u;
   for (int k = 0; k < 50; ++k) m.step(u, EnvironmentSample{}, {}, 0.004);
   ASSERT_GT(m.state().rotor_omega_rad_s[1], 700.0);
   EXPECT_TRUE(m.set_actuator_failed(1, true));
@@ -314,14 +324,10 @@ TEST(Multirotor, AFailedRotorStopsAndStaysStoppedUntilReset) {
 }
 
 TEST(Multirotor, AWeakRotorGivesItsShareOfThrust) {
-  Multirotor m(
-      read_multirotor_params(hilsim::ConfigNode::load_file(find_model_preset("x500", default_model_search_path()))));
-  RigidBodyState x;
-  x.p_ned_m = Vec3(0, 0, -10);
-  m.reset(x);
-  ActuatorInput u;
-  u.armed = true;
-  for (int i = 0; i < 4; ++i) u.controls[static_cast<std::size_t>(i)] = 0.73;
+  HoveringX500 h;
+  Multirotor& m = h.m;
+  const RigidBodyState& x = h.x;
+  const ActuatorInput& u = h.u;
   EXPECT_FALSE(m.set_actuator_efficiency(4, 0.5)) << "an x500 has four rotors";
   EXPECT_FALSE(m.set_actuator_efficiency(0, 1.5));
   EXPECT_TRUE(m.set_actuator_efficiency(2, 0.64));
