@@ -5,6 +5,8 @@
 //   POST /api/sim    {"action": "pause" | "resume" | "step" [, "seconds": 0.1] | "speed", "value": X}
 //   POST /api/fault  {"vehicle": NAME | INDEX, "fault": "gps_loss" | "motor_failure" | "wind_gust" |
 //                     "sensor_noise" | "link_cut" | "clear", ...}
+//                    or any other kind of a scenario's faults: list with its keys
+//                    (runtime/fault_schedule.h), from now (or "at") for "for" seconds
 //   POST /api/drive  {"object": NAME | INDEX, "v_north": m/s, "v_east": m/s, "v_up": m/s,
 //                     "yaw_rate_deg_s": deg/s}   (held 0.5 s; send again to keep moving)
 //
