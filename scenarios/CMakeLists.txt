@@ -136,8 +136,11 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim)
   set_tests_properties(px4.x500_mission_in_obstacles_world PROPERTIES ENVIRONMENT WORLD=obstacles.xml)
   add_test(NAME px4.fleet_of_three_launched_by_hilsim
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_fleet_test.sh ${PROJECT_BINARY_DIR})
+  # PX4 killed with SIGKILL while hovering: the vehicle falls (motors off, still stepped); a new PX4 resumes lockstep
+  add_test(NAME px4.killed_mid_flight_and_restarted
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/px4_restart_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(px4.iris_mission_first_sender_gcs px4.x500_mission_first_sender_gcs px4.x500_mission_in_obstacles_world
-                       px4.fleet_of_three_launched_by_hilsim PROPERTIES
+                       px4.fleet_of_three_launched_by_hilsim px4.killed_mid_flight_and_restarted PROPERTIES
     LABELS px4 TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp14550)
   # the case study with PX4's own precision landing, and with the companion flying offboard
   if(TARGET hilsim-companion)
