@@ -321,8 +321,7 @@ TimeNs VehicleSession::quiet_until_ns() const {
 
 void VehicleSession::apply_controls() {
   // a link cut that has run out is cleared, so the send paths stop reading the clock for it
-  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed);
-      until > 0 && control_.link_cut_until_ns.load(std::memory_order_relaxed) <= now_ns())
+  if (TimeNs until = control_.link_cut_until_ns.load(std::memory_order_relaxed); until > 0 && until <= now_ns())
     control_.link_cut_until_ns.compare_exchange_strong(until, 0, std::memory_order_relaxed);
   // faults on the sim clock: asked for at run time (start now unless they say when), then the schedule
   const TimeNs t_sim = vehicle_->time_ns();
@@ -449,7 +448,7 @@ void VehicleSession::exchange(double frame_dt_s) {
     ++stats_.gps_dropped;
   }
   if (link_) {
-    if (faults_cut_ || (control_.link_cut_until_ns.load(std::memory_order_relaxed) > 0 && link_cut(t1)))
+    if (link_cut(t1))
       ++stats_.cut_frames;
     else
       stats_.send_failures += static_cast<std::uint64_t>(link_->send_sensors(x));

@@ -13,10 +13,9 @@ namespace {
 
 using json = nlohmann::json;
 
-// messages may quote what the client sent: bytes that are not UTF-8 are replaced, not thrown on
-std::string text_of(const json& j) { return json_text(j); }
-ApiResponse ok(const std::string& message) { return {200, text_of(json{{"ok", true}, {"message", message}})}; }
-ApiResponse fail(int status, const std::string& message) { return {status, text_of(json{{"error", message}})}; }
+// messages may quote what the client sent: json_text replaces bytes that are not UTF-8
+ApiResponse ok(const std::string& message) { return {200, json_text(json{{"ok", true}, {"message", message}})}; }
+ApiResponse fail(int status, const std::string& message) { return {status, json_text(json{{"error", message}})}; }
 
 // a number field: absent -> fallback; present but not a finite number in [lo, hi] -> error
 struct Field {
@@ -177,7 +176,7 @@ ApiResponse ControlApi::post(const std::string& target, const std::string& body)
     entry.erase("on");
     runtime::FaultSpec spec;
     try {
-      const ConfigNode node = ConfigNode::load_string(text_of(entry), "request");
+      const ConfigNode node = ConfigNode::load_string(json_text(entry), "request");
       spec = runtime::parse_fault(node, false, -1.0, s->vehicle().model().actuator_count());
     } catch (const ConfigError& e) {
       return fail(400, std::string(e.what()) + " (faults: gps_loss, motor_failure, wind_gust, sensor_noise, " +
