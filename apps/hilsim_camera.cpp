@@ -57,6 +57,14 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
       if (std::chrono::steady_clock::now() >= next) {
+        // a quiet second: has the simulator that wrote this ring gone and a new one made its own?
+        if (shm && in_second == 0 && shm->replaced()) {
+          try {
+            shm = std::make_unique<ShmFrameReader>(where);
+            std::printf("hilsim-camera: %s was replaced: reading the new ring\n", where.c_str());
+          } catch (const std::exception&) {  // gone for now: keep the old one and ask again next second
+          }
+        }
         std::printf("hilsim-camera: %ld frames/s, '%s' frame %llu at sim %.3f s, %ux%u, delivery %.2f ms mean\n",
                     in_second, h.name.c_str(), static_cast<unsigned long long>(h.frame_id),
                     static_cast<double>(h.sim_time_ns) / 1e9, h.width, h.height,

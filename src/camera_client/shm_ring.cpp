@@ -30,6 +30,18 @@ std::atomic<std::uint64_t>* slot_seq(void* base, std::size_t slot_bytes, std::ui
   auto* p = static_cast<std::uint8_t*>(base) + kRingHeader + i * (8 + slot_bytes);
   return reinterpret_cast<std::atomic<std::uint64_t>*>(p);
 }
+// the (device, inode) NAME refers to now; false when it is gone
+bool shm_identity(const std::string& name, std::uint64_t& dev, std::uint64_t& ino) {
+  const int fd = shm_open(name.c_str(), O_RDONLY, 0);
+  if (fd < 0) return false;
+  struct stat st {};
+  const bool ok = fstat(fd, &st) == 0;
+  close(fd);
+  dev = static_cast<std::uint64_t>(st.st_dev);
+  ino = static_cast<std::uint64_t>(st.st_ino);
+  return ok;
+}
+
 std::uint8_t* slot_data(void* base, std::size_t slot_bytes, std::uint64_t i) {
   return static_cast<std::uint8_t*>(base) + kRingHeader + i * (8 + slot_bytes) + 8;
 }
@@ -49,6 +61,10 @@ ShmFrameWriter::ShmFrameWriter(const std::string& name, std::size_t max_payload,
     shm_unlink(name_.c_str());
     throw std::runtime_error("camera: cannot size shared memory " + name_ + ": " + std::strerror(e));
   }
+  struct stat st {};
+  fstat(fd, &st);
+  dev_ = static_cast<std::uint64_t>(st.st_dev);
+  ino_ = static_cast<std::uint64_t>(st.st_ino);
   base_ = mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);
   if (base_ == MAP_FAILED) {
@@ -69,7 +85,8 @@ ShmFrameWriter::ShmFrameWriter(const std::string& name, std::size_t max_payload,
 
 ShmFrameWriter::~ShmFrameWriter() {
   if (base_) munmap(base_, size_);
-  shm_unlink(name_.c_str());
+  std::uint64_t dev = 0, ino = 0;
+  if (shm_identity(name_, dev, ino) && dev == dev_ && ino == ino_) shm_unlink(name_.c_str());
 }
 
 std::uint64_t ShmFrameWriter::frames() const {
@@ -92,14 +109,16 @@ bool ShmFrameWriter::write(const FrameHeader& header, const std::uint8_t* payloa
   return true;
 }
 
-ShmFrameReader::ShmFrameReader(const std::string& name) {
-  const std::string n = name[0] == '/' ? name : "/" + name;
+ShmFrameReader::ShmFrameReader(const std::string& name) : name_(name[0] == '/' ? name : "/" + name) {
+  const std::string& n = name_;
   const int fd = shm_open(n.c_str(), O_RDONLY, 0);
   if (fd < 0)
     throw std::runtime_error("camera: no shared memory " + n +
                              " (is hilsim running with that camera?): " + std::strerror(errno));
   struct stat st {};
   fstat(fd, &st);
+  dev_ = static_cast<std::uint64_t>(st.st_dev);
+  ino_ = static_cast<std::uint64_t>(st.st_ino);
   size_ = static_cast<std::size_t>(st.st_size);
   base_ = size_ >= kRingHeader ? mmap(nullptr, size_, PROT_READ, MAP_SHARED, fd, 0) : MAP_FAILED;
   close(fd);
@@ -119,6 +138,11 @@ ShmFrameReader::ShmFrameReader(const std::string& name) {
 
 ShmFrameReader::~ShmFrameReader() {
   if (base_) munmap(base_, size_);
+}
+
+bool ShmFrameReader::replaced() const {
+  std::uint64_t dev = 0, ino = 0;
+  return !shm_identity(name_, dev, ino) || dev != dev_ || ino != ino_;
 }
 
 bool ShmFrameReader::read_newest(FrameHeader& header, std::vector<std::uint8_t>& payload) {

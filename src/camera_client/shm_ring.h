@@ -38,6 +38,7 @@ class ShmFrameWriter {
 
  private:
   std::string name_;
+  std::uint64_t dev_ = 0, ino_ = 0;  // to unlink only our own ring, not a newer writer's
   void* base_ = nullptr;
   std::size_t size_ = 0, slot_bytes_ = 0;
   int slots_ = 0;
@@ -54,8 +55,14 @@ class ShmFrameReader {
   bool read_newest(FrameHeader& header, std::vector<std::uint8_t>& payload);
   std::uint64_t skipped() const { return skipped_; }  // frames written but never read
   std::uint64_t torn() const { return torn_; }  // copies dropped because the writer overtook them
+  // true when NAME is gone or now names another ring: the simulator that wrote this one
+  // stopped (or crashed, leaving it behind) and a new one made its own. Open a new reader
+  // then; this one would wait forever on a ring nobody writes. One shm_open + fstat.
+  bool replaced() const;
 
  private:
+  std::string name_;
+  std::uint64_t dev_ = 0, ino_ = 0;
   void* base_ = nullptr;
   std::size_t size_ = 0, slot_bytes_ = 0;
   int slots_ = 0;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -84,7 +85,22 @@ class FrameSource {
         return false;  // not there yet: the simulator has not started
       }
     }
-    return shm_->read_newest(h, px);
+    if (shm_->read_newest(h, px)) {
+      last_frame_ = std::chrono::steady_clock::now();
+      return true;
+    }
+    // no frame for a while: is the simulator that wrote this ring gone, and a new one
+    // writing its own? (a crashed one leaves its ring behind)
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_frame_ > std::chrono::milliseconds(500) && now - last_check_ > std::chrono::milliseconds(500)) {
+      last_check_ = now;
+      if (shm_->replaced()) {
+        std::fprintf(stderr, "hilsim-companion: camera ring %s was replaced or removed: reopening\n",
+                     shm_name_.c_str());
+        shm_.reset();
+      }
+    }
+    return false;
   }
   std::uint64_t skipped() const { return shm_ ? shm_->skipped() : (udp_ ? udp_->lost_frames() : 0); }
   bool open() const { return udp_ || shm_; }
@@ -94,6 +110,7 @@ class FrameSource {
   std::string spec_, shm_name_;
   std::unique_ptr<camera::ShmFrameReader> shm_;
   std::unique_ptr<camera::UdpFrameReceiver> udp_;
+  std::chrono::steady_clock::time_point last_frame_{}, last_check_{};
 };
 
 void save_snapshot(const std::string& path, const camera::FrameHeader& h, const std::vector<std::uint8_t>& px,

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "camera_client/frame_format.h"
@@ -77,6 +78,38 @@ TEST(CameraShm, AReaderGetsTheNewestFrameAndCountsWhatItSkipped) {
   EXPECT_EQ(r.skipped(), 5u);
   EXPECT_FALSE(w.write(rgb_header(10, 640, 480), pixels(rgb_header(10, 640, 480), 0).data())) << "too big for a slot";
   EXPECT_THROW(ShmFrameReader("/hilsim-no-such-ring"), std::runtime_error);
+}
+
+// a simulator that crashed leaves its ring behind; a reader that opened it must learn
+// that the next simulator made a new one (it would otherwise wait on the dead one forever)
+TEST(CameraShm, AReaderLearnsWhenItsRingWasReplacedOrRemoved) {
+  const std::string name = "/hilsim-test-replaced-" + std::to_string(getpid());
+  auto first = std::make_unique<ShmFrameWriter>(name, 64 * 48 * 3, 2);
+  ShmFrameReader r(name);
+  EXPECT_FALSE(r.replaced());
+  ShmFrameWriter second(name, 64 * 48 * 3, 2);  // replaces the name while the first still maps its ring
+  EXPECT_TRUE(r.replaced());
+  ASSERT_TRUE(second.write(rgb_header(7), pixels(rgb_header(7), 7).data()));
+  FrameHeader got;
+  std::vector<std::uint8_t> px;
+  EXPECT_FALSE(r.read_newest(got, px)) << "the old ring gets nothing";
+  ShmFrameReader fresh(name);
+  EXPECT_FALSE(fresh.replaced());
+  ASSERT_TRUE(fresh.read_newest(got, px));
+  EXPECT_EQ(got.frame_id, 7u);
+  first.reset();  // the name is the second's now: the first must leave it alone
+  EXPECT_FALSE(fresh.replaced());
+  ASSERT_TRUE(second.write(rgb_header(8), pixels(rgb_header(8), 8).data()));
+  ASSERT_TRUE(fresh.read_newest(got, px));
+  EXPECT_EQ(got.frame_id, 8u);
+}
+
+TEST(CameraShm, AReaderLearnsWhenItsRingIsRemoved) {
+  const std::string name = "/hilsim-test-removed-" + std::to_string(getpid());
+  auto w = std::make_unique<ShmFrameWriter>(name, 64 * 48 * 3, 2);
+  ShmFrameReader r(name);
+  w.reset();
+  EXPECT_TRUE(r.replaced());
 }
 
 TEST(CameraShm, AFastWriterNeverHandsAReaderATornFrame) {
