@@ -316,12 +316,45 @@ void FrameworkCore::start() {
       }
     });
   }
+  if (!options_.timing_dir.empty()) {
+    // the timing and truth logs grow on disk while the run goes on: a run that is
+    // killed or crashes keeps them up to its last half second
+    for (auto& s : sessions_) {
+      LogStreams& ls = log_streams_.emplace_back();
+      attempt_log([&] {
+        ls.core = std::make_unique<CsvRingStream<TimingLog>>(s->timing(),
+                                                             options_.timing_dir + "/core_" + s->name() + ".csv");
+      });
+      attempt_log([&] {
+        ls.truth = std::make_unique<CsvRingStream<TruthTrack>>(s->truth_track(),
+                                                               options_.timing_dir + "/truth_" + s->name() + ".csv");
+      });
+    }
+  }
   gs_->start();
   // periodic shards tick from one epoch, a little ahead so every thread is up by then
   const TimeNs epoch = io::monotonic_now_ns() + 20 * kNsPerMs;
   for (auto& s : shards_) s->set_epoch_ns(epoch);
   for (auto& s : shards_) s->start();
   started_ = true;
+}
+
+template <class F>
+void FrameworkCore::attempt_log(F&& write) {
+  try {
+    write();
+  } catch (const std::exception& e) {
+    ++log_errors_;
+    std::fprintf(stderr, "hilsim: %s; the other logs are still written\n", e.what());
+  }
+}
+
+void FrameworkCore::pump_logs() {
+  // a stream whose file failed (a full disk) has closed it and says so once; the others go on
+  for (LogStreams& ls : log_streams_) {
+    if (ls.core && ls.core->open()) attempt_log([&] { ls.core->pump(); });
+    if (ls.truth && ls.truth->open()) attempt_log([&] { ls.truth->pump(); });
+  }
 }
 
 void FrameworkCore::drain_collision_events() {
@@ -349,8 +382,9 @@ void FrameworkCore::drain_collision_events() {
 
 void FrameworkCore::wait() {
   const bool timed = options_.duration_s.value_or(scenario_.duration_s) > 0;
-  while (!stop_requested()) {
+  for (int pass = 0; !stop_requested(); ++pass) {
     drain_collision_events();
+    if (pass % 10 == 9) pump_logs();  // twice a second
     if (timed) {
       bool all = true;
       for (auto& s : shards_) all = all && s->all_finished();
@@ -374,21 +408,23 @@ void FrameworkCore::stop() {
   run_cpu_s_ = process_cpu_s() - cpu_at_start_s_;
   if (!options_.timing_dir.empty()) {
     // one file that cannot be written (a full disk) does not cost the others
-    auto attempt = [&](auto&& write) {
-      try {
-        write();
-      } catch (const std::exception& e) {
-        ++log_errors_;
-        std::fprintf(stderr, "hilsim: %s; the other logs are still written\n", e.what());
+    for (std::size_t i = 0; i < sessions_.size(); ++i) {
+      VehicleSession& s = *sessions_[i];
+      s.finish_logs();  // its thread has stopped
+      if (i < log_streams_.size()) {
+        LogStreams& ls = log_streams_[i];
+        if (ls.core && ls.core->open()) attempt_log([&] { ls.core->close(); });
+        if (ls.truth && ls.truth->open()) attempt_log([&] { ls.truth->close(); });
+        const std::uint64_t lost = (ls.core ? ls.core->lost() : 0) + (ls.truth ? ls.truth->lost() : 0);
+        if (lost > 0)
+          std::fprintf(stderr, "hilsim: [%s] %llu timing/truth rows were overwritten before they were written\n",
+                       s.name().c_str(), static_cast<unsigned long long>(lost));
       }
-    };
-    for (auto& s : sessions_) {
-      attempt([&] { s->timing().write_csv(options_.timing_dir + "/core_" + s->name() + ".csv"); });
-      attempt([&] { s->truth_track().write_csv(options_.timing_dir + "/truth_" + s->name() + ".csv"); });
       if (scenario_.has_world)
-        attempt([&] { write_impacts_csv(options_.timing_dir + "/impacts_" + s->name() + ".csv", s->impacts()); });
+        attempt_log([&] { write_impacts_csv(options_.timing_dir + "/impacts_" + s.name() + ".csv", s.impacts()); });
     }
-    if (cameras_) attempt([&] { cameras_->write_timing_csv(options_.timing_dir); });
+    log_streams_.clear();
+    if (cameras_) attempt_log([&] { cameras_->write_timing_csv(options_.timing_dir); });
   }
 }
 

@@ -75,8 +75,19 @@ class FrameworkCore {
   double elapsed_s() const;
   // SE-thread cycles so far (0 without a world)
   std::uint64_t se_cycles() const { return se_cycles_.load(); }
+  // stream the timing and truth rows finished since the last call to their files
+  // (wait() does this twice a second; one thread at a time)
+  void pump_logs();
 
  private:
+  // the files of --timing-log that grow while the run goes on
+  struct LogStreams {
+    std::unique_ptr<CsvRingStream<TimingLog>> core;
+    std::unique_ptr<CsvRingStream<TruthTrack>> truth;
+  };
+  // runs `write`; a failure is counted and printed, the other logs go on
+  template <class F>
+  void attempt_log(F&& write);
   Scenario scenario_;
   RunOptions options_;
   std::shared_ptr<world::World> world_;  // outlives the sessions' views
@@ -94,6 +105,7 @@ class FrameworkCore {
   TimeNs t_start_ns_ = 0;
   double wall_s_ = 0;
   int log_errors_ = 0;  // timing-log files that could not be written
+  std::vector<LogStreams> log_streams_;  // per session (empty without --timing-log)
   double build_s_ = 0;  // the constructor: vehicles built, links bound (start-up time)
   double cpu_at_start_s_ = 0, run_cpu_s_ = 0;  // the process's CPU, from start() to stop()
 };

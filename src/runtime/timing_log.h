@@ -3,15 +3,26 @@
 // message sent to the autopilot, the monotonic times of the actuator message
 // that answered the previous one, of the step, and of the send. Kept in a
 // preallocated ring (no allocation on the hot path; when full, the oldest
-// rows are overwritten and counted) and written as CSV when the run ends:
-//   k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns
+// rows are overwritten and counted) and streamed as CSV while the run goes on
+// (CsvRingStream: a killed or crashed run keeps all but its last moments, and
+// a run longer than the ring loses nothing as long as the stream keeps up):
+//   k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns
 // `hilsim report DIR` reads these files (core_<vehicle>.csv).
 //
-// Thread safety: one writer (the vehicle's thread); write_csv() after it stopped.
+// Thread safety: one writer (the vehicle's thread); one reader thread may
+// copy finished rows (copy_row) while it writes, a seqlock check telling it
+// when the writer has come round and overwritten a row; write_csv() after
+// the writer stopped.
 
 #include <array>
+#include <atomic>
+#include <cerrno>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/time.h"
@@ -38,32 +49,75 @@ struct ImpactRecord {
   std::array<char, 32> obstacle{};
 };
 
+// A ring of rows one thread writes and another may copy out while it does:
+// rows [0, complete()) are final; copy_row(i) gives row i unless the writer
+// has since reused its slot. The writer never waits for the reader.
+template <class Row>
+class RowRing {
+ public:
+  explicit RowRing(std::size_t capacity) : rows_(capacity) {}
+  bool enabled() const { return !rows_.empty(); }
+  std::size_t capacity() const { return rows_.size(); }
+  std::uint64_t rows_written() const { return begun_.load(std::memory_order_relaxed); }
+  std::uint64_t rows_overwritten() const {
+    const std::uint64_t n = rows_written();
+    return n > rows_.size() ? n - rows_.size() : 0;
+  }
+  // rows the writer will not touch again (all of them once it has stopped)
+  std::uint64_t complete() const { return complete_.load(std::memory_order_acquire); }
+  // the reader's copy of final row i; false when the writer came round and reused its slot
+  bool copy_row(std::uint64_t i, Row& out) const {
+    out = rows_[i % rows_.size()];
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return begun_.load(std::memory_order_relaxed) <= i + rows_.size();
+  }
+  // the writer: claim row n's slot (its previous row is gone from then on)
+  Row& claim() {
+    const std::uint64_t n = begun_.load(std::memory_order_relaxed);
+    begun_.store(n + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);  // a reader copying the slot's old row sees the claim
+    return rows_[n % rows_.size()];
+  }
+  void publish(std::uint64_t complete_rows) { complete_.store(complete_rows, std::memory_order_release); }
+  std::uint64_t oldest() const { return rows_overwritten(); }  // the first row still in the ring
+  const Row& at(std::uint64_t i) const { return rows_[i % rows_.size()]; }  // writer or after it stopped
+
+ private:
+  std::vector<Row> rows_;
+  std::atomic<std::uint64_t> begun_{0}, complete_{0};
+};
+
 class TimingLog {
  public:
-  explicit TimingLog(std::size_t capacity = 0) : rows_(capacity) {}
+  explicit TimingLog(std::size_t capacity = 0) : ring_(capacity) {}
 
-  bool enabled() const { return !rows_.empty(); }
-  // start a new row for sensor message k; returns it for filling in
+  bool enabled() const { return ring_.enabled(); }
+  // start a new row for sensor message k; returns it for filling in. The row
+  // before it is final from here on (its answer and its send time are in).
   TimingRecord* begin(std::uint64_t k) {
-    if (rows_.empty()) return nullptr;
-    TimingRecord& r = rows_[next_ % rows_.size()];
+    if (!ring_.enabled()) return nullptr;
+    ring_.publish(ring_.rows_written());
+    TimingRecord& r = ring_.claim();
     r = TimingRecord{};
     r.k = k;
     last_ = &r;
-    ++next_;
     return &r;
   }
   // the row of the last sensor message (to add its answer's arrival time)
   TimingRecord* last() { return last_; }
-  std::uint64_t rows_written() const { return next_; }
-  std::uint64_t rows_overwritten() const { return next_ > rows_.size() ? next_ - rows_.size() : 0; }
+  // the writer has stopped: its last row is final too
+  void finish() { ring_.publish(ring_.rows_written()); }
+  std::uint64_t rows_written() const { return ring_.rows_written(); }
+  std::uint64_t rows_overwritten() const { return ring_.rows_overwritten(); }
+  const RowRing<TimingRecord>& ring() const { return ring_; }
 
-  // throws std::runtime_error naming the file
+  static const char* csv_header();  // with its newline
+  static void write_row(std::FILE* f, const TimingRecord& r);
+  // the whole ring at once (after the writer stopped); throws std::runtime_error naming the file
   void write_csv(const std::string& path) const;
 
  private:
-  std::vector<TimingRecord> rows_;
-  std::uint64_t next_ = 0;
+  RowRing<TimingRecord> ring_;
   TimingRecord* last_ = nullptr;
 };
 
@@ -85,25 +139,99 @@ struct TruthSample {
 class TruthTrack {
  public:
   TruthTrack(std::size_t capacity = 0, std::uint64_t interval_us = 20000)
-      : rows_(capacity), interval_us_(interval_us) {}
-  bool enabled() const { return !rows_.empty(); }
+      : ring_(capacity), interval_us_(interval_us) {}
+  bool enabled() const { return ring_.enabled(); }
   // whether a sample is due at this sim time (the first, then every interval)
-  bool due(std::uint64_t sim_time_us) const { return enabled() && (next_ == 0 || sim_time_us >= next_due_us_); }
+  bool due(std::uint64_t sim_time_us) const {
+    return enabled() && (ring_.rows_written() == 0 || sim_time_us >= next_due_us_);
+  }
   void record(const TruthSample& s) {
-    if (rows_.empty()) return;
-    rows_[next_ % rows_.size()] = s;
-    ++next_;
+    if (!ring_.enabled()) return;
+    ring_.claim() = s;
+    ring_.publish(ring_.rows_written());
     next_due_us_ = s.sim_time_us + interval_us_;
   }
-  std::uint64_t rows_written() const { return next_; }
+  void finish() {}  // every row is final when recorded
+  std::uint64_t rows_written() const { return ring_.rows_written(); }
+  std::uint64_t rows_overwritten() const { return ring_.rows_overwritten(); }
+  const RowRing<TruthSample>& ring() const { return ring_; }
+
+  static const char* csv_header();
+  static void write_row(std::FILE* f, const TruthSample& r);
   // throws std::runtime_error naming the file
   void write_csv(const std::string& path) const;
 
  private:
-  std::vector<TruthSample> rows_;
+  RowRing<TruthSample> ring_;
   std::uint64_t interval_us_;
-  std::uint64_t next_ = 0;
   std::uint64_t next_due_us_ = 0;
+};
+
+// Streams a ring's final rows to its CSV file from another thread (the core's
+// main thread, a few times a second): the header at open, then whatever is new
+// at each pump(), flushed, so the file on disk is never more than one pump
+// behind. Rows the writer overwrote before they were streamed are counted
+// (lost()), never made up. Not thread-safe itself: one thread pumps.
+template <class Log>
+class CsvRingStream {
+ public:
+  // throws std::runtime_error naming the file
+  CsvRingStream(const Log& log, std::string path) : log_(log), path_(std::move(path)) {
+    f_ = std::fopen(path_.c_str(), "w");
+    if (!f_) throw std::runtime_error("timing log: cannot create '" + path_ + "': " + std::strerror(errno));
+    std::fputs(Log::csv_header(), f_);
+    check();
+  }
+  ~CsvRingStream() {
+    if (f_) std::fclose(f_);
+  }
+  CsvRingStream(const CsvRingStream&) = delete;
+  CsvRingStream& operator=(const CsvRingStream&) = delete;
+
+  // writes the rows finished since the last pump; throws std::runtime_error on a failed write
+  void pump() {
+    if (!f_) return;
+    const auto& ring = log_.ring();
+    const std::uint64_t end = ring.complete();
+    if (const std::uint64_t oldest = ring.oldest(); next_ < oldest) {
+      lost_ += oldest - next_;  // the writer came round before they were streamed
+      next_ = oldest;
+    }
+    typename std::remove_cvref_t<decltype(ring.at(0))> row;
+    for (; next_ < end; ++next_) {
+      if (ring.copy_row(next_, row))
+        Log::write_row(f_, row);
+      else
+        ++lost_;  // the writer came round first
+    }
+    check();
+  }
+  // the writer has stopped (and finish()ed): the rest, then the file is closed
+  void close() {
+    pump();
+    if (f_ && std::fclose(f_) != 0) {
+      f_ = nullptr;
+      throw std::runtime_error("timing log: write to '" + path_ + "' failed");
+    }
+    f_ = nullptr;
+  }
+  bool open() const { return f_ != nullptr; }  // false once a write failed
+  std::uint64_t streamed() const { return next_ - lost_; }
+  std::uint64_t lost() const { return lost_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  void check() {
+    if (std::fflush(f_) != 0 || std::ferror(f_)) {
+      std::fclose(f_);
+      f_ = nullptr;
+      throw std::runtime_error("timing log: write to '" + path_ + "' failed: " + std::strerror(errno));
+    }
+  }
+  const Log& log_;
+  std::string path_;
+  std::FILE* f_ = nullptr;
+  std::uint64_t next_ = 0, lost_ = 0;
 };
 
 }  // namespace hilsim::runtime

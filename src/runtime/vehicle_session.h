@@ -135,6 +135,8 @@ class VehicleSession final : private AutopilotLinkListener {
   const sim::Vehicle& vehicle() const { return *vehicle_; }
   const SessionStats& stats() const { return stats_; }
   const TimingLog& timing() const { return timing_; }
+  // after the vehicle's thread stopped: its last timing row is final too
+  void finish_logs() { timing_.finish(); }
   const TruthTrack& truth_track() const { return truth_; }
   // collisions with their L_impact (kept while the timing log is on, up to 4096)
   const std::vector<ImpactRecord>& impacts() const { return impacts_; }

@@ -24,8 +24,12 @@ import sys
 
 
 def read_csv(path):
+    # the core streams its truth track while it runs: a killed run may end mid-line
     with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+        text = f.read()
+    if text and not text.endswith("\n"):
+        text = text[: text.rfind("\n") + 1]
+    return list(csv.DictReader(text.splitlines()))
 
 
 def fail(msg):

@@ -39,9 +39,19 @@ import os
 import sys
 
 
-def read_csv(path):
+def complete_lines(path):
+    """The file's lines without a last one cut short: the core streams its logs
+    while it runs, so a run that was killed may end mid-line."""
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+        text = f.read()
+    if text and not text.endswith("\n"):
+        print(f"hilsim report: {path}: the last line is cut short (the run was killed?); left out", file=sys.stderr)
+        text = text[: text.rfind("\n") + 1]
+    return text.splitlines()
+
+
+def read_csv(path):
+    rows = list(csv.DictReader(complete_lines(path)))
     if not rows:
         return {}
     cols = {k: [] for k in rows[0].keys()}

@@ -122,6 +122,16 @@ class ReportTest(unittest.TestCase):
                 rep.analyse_run(d, 0)
             self.assertIn("core_a.csv:2", str(cm.exception))
 
+    def test_a_last_line_cut_short_is_left_out(self):
+        # a killed run: the core streamed its log and died mid-line
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "core_a.csv")
+            with open(p, "w") as f:
+                f.write("k,t_sns_tx_ns\n0,1000\n1,2000\n2,30")
+            cols = rep.read_csv(p)
+            self.assertEqual(cols["k"], [0, 1])
+            self.assertEqual(cols["t_sns_tx_ns"], [1000, 2000])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 namespace hilsim::runtime {
 namespace {
@@ -93,6 +97,106 @@ TEST(TimingLog, WorldTimeColumnAndImpactsFile) {
   std::getline(iin, row);
   EXPECT_EQ(header, "sim_time_us,obstacle,approach_m_s,l_impact_sim_ns,l_impact_wall_ns");
   EXPECT_EQ(row, "24940000,wall_east,4.5100,4000000,3944600");
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
+
+namespace hilsim::runtime {
+namespace {
+
+std::vector<std::string> file_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// what a killed run leaves: the rows streamed so far are on disk before close
+TEST(CsvRingStream, RowsReachTheFileWhileTheRunGoesOnAndTheLastOneAtTheEnd) {
+  TimingLog log(16);
+  const std::string path = ::testing::TempDir() + "/core_stream.csv";
+  CsvRingStream<TimingLog> stream(log, path);
+  EXPECT_EQ(file_lines(path).size(), 1u) << "the header at once";
+  for (std::uint64_t k = 0; k < 3; ++k) log.begin(k)->t_sns_tx_ns = static_cast<TimeNs>(100 + k);
+  stream.pump();
+  // rows 0 and 1 are final; row 2 may still get its answer's arrival time
+  auto lines = file_lines(path);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[2], "1,0,0,0,0,101,0");
+  log.last()->t_act_rx_ns = 55;
+  log.finish();  // the writer stopped
+  stream.close();
+  lines = file_lines(path);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[3], "2,0,55,0,0,102,0");
+  EXPECT_EQ(stream.streamed(), 3u);
+  EXPECT_EQ(stream.lost(), 0u);
+}
+
+TEST(CsvRingStream, RowsTheWriterOverwroteFirstAreCountedNotMadeUp) {
+  TruthTrack track(4, 1);
+  const std::string path = ::testing::TempDir() + "/truth_stream.csv";
+  CsvRingStream<TruthTrack> stream(track, path);
+  for (std::uint64_t t = 1; t <= 10; ++t) {
+    TruthSample s;
+    s.sim_time_us = t;
+    track.record(s);
+  }
+  stream.close();  // rows 0..5 were overwritten before a pump
+  EXPECT_EQ(stream.lost(), 6u);
+  EXPECT_EQ(stream.streamed(), 4u);
+  const auto lines = file_lines(path);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[1].substr(0, 2), "7,");
+  EXPECT_EQ(lines[4].substr(0, 3), "10,");
+}
+
+// the vehicle's thread records while another streams: every row arrives once, in
+// order, or is counted as lost (never torn); under TSan in CI
+TEST(CsvRingStream, AWriterThreadAndAStreamingThreadNeverShareARow) {
+  TruthTrack track(64, 1);
+  const std::string path = ::testing::TempDir() + "/truth_threads.csv";
+  CsvRingStream<TruthTrack> stream(track, path);
+  constexpr std::uint64_t kRows = 20000;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (std::uint64_t t = 1; t <= kRows; ++t) {
+      TruthSample s;
+      s.sim_time_us = t;
+      for (float& p : s.p_ned_m) p = static_cast<float>(t);  // a torn row would mix two rows' values
+      track.record(s);
+      if (t % 16 == 0) std::this_thread::yield();
+    }
+    done.store(true);
+  });
+  while (!done.load()) stream.pump();
+  writer.join();
+  stream.close();
+  EXPECT_EQ(stream.streamed() + stream.lost(), kRows);
+  std::uint64_t prev = 0;
+  const auto lines = file_lines(path);
+  ASSERT_EQ(lines.size(), stream.streamed() + 1);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::uint64_t t = 0;
+    float n = 0, e = 0, d = 0;
+    ASSERT_EQ(std::sscanf(lines[i].c_str(), "%lu,%f,%f,%f", &t, &n, &e, &d), 4) << lines[i];
+    EXPECT_GT(t, prev) << "in order, each once";
+    EXPECT_EQ(n, static_cast<float>(t)) << "row " << i << " torn: " << lines[i];
+    EXPECT_EQ(d, static_cast<float>(t)) << "row " << i << " torn: " << lines[i];
+    prev = t;
+  }
+}
+
+TEST(CsvRingStream, AFileThatCannotBeWrittenIsNamedAndClosed) {
+  EXPECT_THROW(CsvRingStream<TimingLog>(TimingLog(4), "/nonexistent/core.csv"), std::runtime_error);
+  TimingLog log(4);
+  try {
+    CsvRingStream<TimingLog> full(log, "/dev/full");  // a full disk: the header's flush fails
+    FAIL() << "a full disk was not noticed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
