@@ -417,7 +417,7 @@ void FrameworkCore::stop() {
         if (ls.truth && ls.truth->open()) attempt_log([&] { ls.truth->close(); });
         const std::uint64_t lost = (ls.core ? ls.core->lost() : 0) + (ls.truth ? ls.truth->lost() : 0);
         if (lost > 0)
-          std::fprintf(stderr, "hilsim: [%s] %llu timing/truth rows were overwritten before they were written\n",
+          std::fprintf(stderr, "hilsim: [%s] %llu timing/truth rows dropped: the log stream fell a whole ring behind\n",
                        s.name().c_str(), static_cast<unsigned long long>(lost));
       }
       if (scenario_.has_world)

@@ -9,10 +9,9 @@
 //   k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns
 // `hilsim report DIR` reads these files (core_<vehicle>.csv).
 //
-// Thread safety: one writer (the vehicle's thread); one reader thread may
-// copy finished rows (copy_row) while it writes, a seqlock check telling it
-// when the writer has come round and overwritten a row; write_csv() after
-// the writer stopped.
+// Thread safety: one writer (the vehicle's thread); one streaming thread
+// (CsvRingStream) may read the finished rows while it writes; write_csv()
+// after the writer stopped.
 
 #include <array>
 #include <atomic>
@@ -22,7 +21,6 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "common/time.h"
@@ -49,9 +47,13 @@ struct ImpactRecord {
   std::array<char, 32> obstacle{};
 };
 
-// A ring of rows one thread writes and another may copy out while it does:
-// rows [0, complete()) are final; copy_row(i) gives row i unless the writer
-// has since reused its slot. The writer never waits for the reader.
+// A ring of rows one thread writes. Alone, it keeps the newest rows (the
+// oldest are overwritten and counted). With a reader streaming it
+// (start_streaming() before the writer starts) it is a single-producer
+// single-consumer queue: the writer fills only slots the reader has
+// released and drops a new row when the reader is a whole ring behind
+// (counted: dropped()), so no slot is ever read and written at once.
+// The writer never waits.
 template <class Row>
 class RowRing {
  public:
@@ -61,30 +63,37 @@ class RowRing {
   std::uint64_t rows_written() const { return begun_.load(std::memory_order_relaxed); }
   std::uint64_t rows_overwritten() const {
     const std::uint64_t n = rows_written();
-    return n > rows_.size() ? n - rows_.size() : 0;
+    return !streaming_ && n > rows_.size() ? n - rows_.size() : 0;
   }
-  // rows the writer will not touch again (all of them once it has stopped)
-  std::uint64_t complete() const { return complete_.load(std::memory_order_acquire); }
-  // the reader's copy of final row i; false when the writer came round and reused its slot
-  bool copy_row(std::uint64_t i, Row& out) const {
-    out = rows_[i % rows_.size()];
-    std::atomic_thread_fence(std::memory_order_acquire);
-    return begun_.load(std::memory_order_relaxed) <= i + rows_.size();
-  }
-  // the writer: claim row n's slot (its previous row is gone from then on)
-  Row& claim() {
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+
+  // the writer: the slot for the next row; nullptr when streaming and the reader is a ring behind
+  Row* claim() {
     const std::uint64_t n = begun_.load(std::memory_order_relaxed);
+    if (streaming_ && n - released_.load(std::memory_order_acquire) >= rows_.size()) {
+      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      return nullptr;
+    }
     begun_.store(n + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);  // a reader copying the slot's old row sees the claim
-    return rows_[n % rows_.size()];
+    return &rows_[n % rows_.size()];
   }
+  // the writer: rows [0, complete_rows) are final
   void publish(std::uint64_t complete_rows) { complete_.store(complete_rows, std::memory_order_release); }
+
+  // the reader's side (one thread): streaming is announced before the writer starts
+  void start_streaming() const { streaming_ = true; }
+  std::uint64_t complete() const { return complete_.load(std::memory_order_acquire); }
+  // the reader is done with rows [0, n): their slots go back to the writer
+  void release(std::uint64_t n) const { released_.store(n, std::memory_order_release); }
   std::uint64_t oldest() const { return rows_overwritten(); }  // the first row still in the ring
-  const Row& at(std::uint64_t i) const { return rows_[i % rows_.size()]; }  // writer or after it stopped
+  const Row& at(std::uint64_t i) const { return rows_[i % rows_.size()]; }
 
  private:
   std::vector<Row> rows_;
-  std::atomic<std::uint64_t> begun_{0}, complete_{0};
+  std::atomic<std::uint64_t> begun_{0}, complete_{0}, dropped_{0};
+  // the reader's state on the ring (a const view can stream it)
+  mutable std::atomic<std::uint64_t> released_{0};
+  mutable bool streaming_ = false;
 };
 
 class TimingLog {
@@ -97,11 +106,12 @@ class TimingLog {
   TimingRecord* begin(std::uint64_t k) {
     if (!ring_.enabled()) return nullptr;
     ring_.publish(ring_.rows_written());
-    TimingRecord& r = ring_.claim();
-    r = TimingRecord{};
-    r.k = k;
-    last_ = &r;
-    return &r;
+    last_ = ring_.claim();  // null: the stream is a ring behind, this row is dropped (counted)
+    if (last_) {
+      *last_ = TimingRecord{};
+      last_->k = k;
+    }
+    return last_;
   }
   // the row of the last sensor message (to add its answer's arrival time)
   TimingRecord* last() { return last_; }
@@ -147,8 +157,10 @@ class TruthTrack {
   }
   void record(const TruthSample& s) {
     if (!ring_.enabled()) return;
-    ring_.claim() = s;
-    ring_.publish(ring_.rows_written());
+    if (TruthSample* row = ring_.claim()) {
+      *row = s;
+      ring_.publish(ring_.rows_written());
+    }
     next_due_us_ = s.sim_time_us + interval_us_;
   }
   void finish() {}  // every row is final when recorded
@@ -168,10 +180,11 @@ class TruthTrack {
 };
 
 // Streams a ring's final rows to its CSV file from another thread (the core's
-// main thread, a few times a second): the header at open, then whatever is new
-// at each pump(), flushed, so the file on disk is never more than one pump
-// behind. Rows the writer overwrote before they were streamed are counted
-// (lost()), never made up. Not thread-safe itself: one thread pumps.
+// main thread, twice a second): the header at open, then whatever is new at
+// each pump(), flushed, so the file on disk is never more than one pump
+// behind. Made before the writer starts (it puts the ring in streaming mode).
+// Rows the writer had to drop because the stream was a ring behind are
+// counted (lost()), never made up. Not thread-safe itself: one thread pumps.
 template <class Log>
 class CsvRingStream {
  public:
@@ -181,6 +194,7 @@ class CsvRingStream {
     if (!f_) throw std::runtime_error("timing log: cannot create '" + path_ + "': " + std::strerror(errno));
     std::fputs(Log::csv_header(), f_);
     check();
+    log_.ring().start_streaming();
   }
   ~CsvRingStream() {
     if (f_) std::fclose(f_);
@@ -193,17 +207,8 @@ class CsvRingStream {
     if (!f_) return;
     const auto& ring = log_.ring();
     const std::uint64_t end = ring.complete();
-    if (const std::uint64_t oldest = ring.oldest(); next_ < oldest) {
-      lost_ += oldest - next_;  // the writer came round before they were streamed
-      next_ = oldest;
-    }
-    typename std::remove_cvref_t<decltype(ring.at(0))> row;
-    for (; next_ < end; ++next_) {
-      if (ring.copy_row(next_, row))
-        Log::write_row(f_, row);
-      else
-        ++lost_;  // the writer came round first
-    }
+    for (; next_ < end; ++next_) Log::write_row(f_, ring.at(next_));
+    ring.release(next_);
     check();
   }
   // the writer has stopped (and finish()ed): the rest, then the file is closed
@@ -216,22 +221,23 @@ class CsvRingStream {
     f_ = nullptr;
   }
   bool open() const { return f_ != nullptr; }  // false once a write failed
-  std::uint64_t streamed() const { return next_ - lost_; }
-  std::uint64_t lost() const { return lost_; }
+  std::uint64_t streamed() const { return next_; }
+  std::uint64_t lost() const { return log_.ring().dropped(); }
   const std::string& path() const { return path_; }
 
  private:
   void check() {
     if (std::fflush(f_) != 0 || std::ferror(f_)) {
+      const int e = errno;
       std::fclose(f_);
       f_ = nullptr;
-      throw std::runtime_error("timing log: write to '" + path_ + "' failed: " + std::strerror(errno));
+      throw std::runtime_error("timing log: write to '" + path_ + "' failed: " + std::strerror(e));
     }
   }
   const Log& log_;
   std::string path_;
   std::FILE* f_ = nullptr;
-  std::uint64_t next_ = 0, lost_ = 0;
+  std::uint64_t next_ = 0;
 };
 
 }  // namespace hilsim::runtime

@@ -134,26 +134,30 @@ TEST(CsvRingStream, RowsReachTheFileWhileTheRunGoesOnAndTheLastOneAtTheEnd) {
   EXPECT_EQ(stream.lost(), 0u);
 }
 
-TEST(CsvRingStream, RowsTheWriterOverwroteFirstAreCountedNotMadeUp) {
+TEST(CsvRingStream, WhenTheStreamFallsARingBehindNewRowsAreDroppedAndCounted) {
   TruthTrack track(4, 1);
   const std::string path = ::testing::TempDir() + "/truth_stream.csv";
   CsvRingStream<TruthTrack> stream(track, path);
-  for (std::uint64_t t = 1; t <= 10; ++t) {
+  auto record = [&](std::uint64_t t) {
     TruthSample s;
     s.sim_time_us = t;
     track.record(s);
-  }
-  stream.close();  // rows 0..5 were overwritten before a pump
+  };
+  for (std::uint64_t t = 1; t <= 10; ++t) record(t);  // no pump: rows 5..10 find no free slot
   EXPECT_EQ(stream.lost(), 6u);
-  EXPECT_EQ(stream.streamed(), 4u);
+  stream.pump();
+  record(11);  // the slots are free again
+  stream.close();
+  EXPECT_EQ(stream.streamed(), 5u);
   const auto lines = file_lines(path);
-  ASSERT_EQ(lines.size(), 5u);
-  EXPECT_EQ(lines[1].substr(0, 2), "7,");
-  EXPECT_EQ(lines[4].substr(0, 3), "10,");
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[1].substr(0, 2), "1,");
+  EXPECT_EQ(lines[4].substr(0, 2), "4,");
+  EXPECT_EQ(lines[5].substr(0, 3), "11,");
 }
 
 // the vehicle's thread records while another streams: every row arrives once, in
-// order, or is counted as lost (never torn); under TSan in CI
+// order, or is counted as dropped (never torn); under TSan in CI
 TEST(CsvRingStream, AWriterThreadAndAStreamingThreadNeverShareARow) {
   TruthTrack track(64, 1);
   const std::string path = ::testing::TempDir() + "/truth_threads.csv";
