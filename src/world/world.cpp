@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <filesystem>
 #include <sstream>
 
@@ -155,15 +156,20 @@ World::World(const WorldConfig& config, const std::vector<VehicleEntry>& vehicle
   const std::string dir =
       config_.file.empty() ? fs::current_path().string() : fs::path(config_.file).parent_path().string();
   const std::string name = "hilsim_generated_world.xml";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  if (mj_makeEmptyFileVFS(&vfs, name.c_str(), static_cast<int>(mjcf_.size())) != 0)
+  // on the heap: an mjVFS is about 2 MB (its name table), too much for a
+  // thread's stack (and valgrind takes it for a stack switch)
+  const auto free_vfs = [](mjVFS* v) {
+    mj_deleteVFS(v);
+    delete v;
+  };
+  const std::unique_ptr<mjVFS, decltype(free_vfs)> vfs(new mjVFS, free_vfs);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(mjcf_.size())) != 0)
     throw WorldError("world: cannot hold the generated model in MuJoCo's virtual file system");
-  const int slot = mj_findFileVFS(&vfs, name.c_str());
-  std::memcpy(vfs.filedata[slot], mjcf_.data(), mjcf_.size());
+  const int slot = mj_findFileVFS(vfs.get(), name.c_str());
+  std::memcpy(vfs->filedata[slot], mjcf_.data(), mjcf_.size());
   char error[1024] = {0};
-  model_ = mj_loadXML((fs::path(dir) / name).c_str(), &vfs, error, sizeof error);
-  mj_deleteVFS(&vfs);
+  model_ = mj_loadXML((fs::path(dir) / name).c_str(), vfs.get(), error, sizeof error);
   if (!model_) {
     const std::string what = config_.file.empty() ? std::string("the scenario's world") : config_.file;
     throw WorldError(what + ": MuJoCo cannot load the world: " + error);

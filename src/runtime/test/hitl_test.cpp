@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
@@ -375,6 +376,54 @@ TEST(Hitl, UnpluggedBoardLeavesTheMotorsOff) {
   EXPECT_EQ(r.state, LinkState::kWaiting);
   // at full throttle it would climb at ~10 m/s by now; with the motors off it falls or lies on the ground
   EXPECT_GT(r.vz_m_s, -0.5) << "the vehicle kept climbing on a lost board's last command";
+}
+
+TEST(Hitl, ABoardPluggedBackInFliesAgain) {
+  // the USB cable is pulled at 1 s and plugged back in: the device comes back
+  // (here: the scenario's device path is a symlink, pointed at a new pty), the
+  // core reopens it, and the board's commands reach the motors again
+  char dir_template[] = "/tmp/hilsim-hitl-XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template, link = dir + "/ttyACM0";
+  auto first_pty = std::make_unique<Pty>();
+  ASSERT_EQ(symlink(first_pty->path.c_str(), link.c_str()), 0);
+  Pty shown_path;  // only for hitl_yaml's device: the symlink's path below
+  shown_path.path = link;
+  GroundStationSocket gs;
+  BoardOptions first_options;
+  first_options.throttle = 0.2f;  // on the ground
+  first_options.unplug_at_us = 1000000;
+  FakeBoard first(first_pty->master, first_options);
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(parse_scenario(hitl_yaml(shown_path, gs.port, 6.0), "hitl.yaml"), opts);
+  const VehicleSession& s = *core.sessions()[0];
+  first.start();
+  core.start();
+  ASSERT_TRUE(wait_for([&] { return first.unplugged.load(); }, 10)) << "the first board never saw 1 s of sensors";
+  first_pty->master = -1;  // the board closed it
+  first_pty.reset();  // and the device is gone
+  unlink(link.c_str());
+  ASSERT_TRUE(wait_for([&] { return s.stats().disconnects >= 1; }, 5)) << "the core did not see the unplug";
+  // plugged back in: a new device behind the same name, a board at full throttle
+  auto second_pty = std::make_unique<Pty>();
+  ASSERT_EQ(symlink(second_pty->path.c_str(), link.c_str()), 0);
+  BoardOptions second_options;
+  second_options.throttle = 1.0f;
+  FakeBoard second(second_pty->master, second_options);
+  second.start();
+  EXPECT_TRUE(wait_for([&] { return s.finished(); }, 30)) << "the HITL vehicle never reached the duration";
+  core.stop();
+  second.drain_then_stop();
+  first.stop();
+  unlink(link.c_str());
+  rmdir(dir.c_str());
+  EXPECT_EQ(s.stats().disconnects, 1u);
+  EXPECT_GT(second.sensors.load(), 250u) << "the reopened device got no sensors (at least 1 s of 5)";
+  EXPECT_EQ(s.stats().connects, 2u) << "the link did not come back up";
+  EXPECT_EQ(s.state(), LinkState::kLocked);
+  // full throttle on the second board: climbing fast by the end
+  EXPECT_LT(s.vehicle().truth().state.v_ned_m_s.z(), -2.0) << "the second board's commands did not reach the motors";
 }
 
 }  // namespace
