@@ -99,10 +99,13 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   so.quiet = options_.quiet;
   so.start_unix_us = router::unix_time_us();
   if (!options_.timing_dir.empty()) {
-    // enough rows for the whole run at the IMU rate, within reason
-    const double secs = so.duration_s > 0 ? so.duration_s : 600.0;
-    so.timing_rows = static_cast<std::size_t>(std::min(4.0e6, secs * 1000.0 + 1000.0));
-    so.truth_rows = static_cast<std::size_t>(std::min(1.0e6, secs * 50.0 + 100.0));
+    // the rings only buffer: the main thread streams them to disk twice a second
+    // (pump_logs), so two minutes of rows at the IMU rate are plenty (a stream that
+    // falls that far behind drops rows and says so), and a long run or a large
+    // fleet costs no more memory than a short one (it used to hold the whole run)
+    const double secs = std::min(so.duration_s > 0 ? so.duration_s : 120.0, 120.0);
+    so.timing_rows = static_cast<std::size_t>(secs * 1000.0 + 1000.0);
+    so.truth_rows = static_cast<std::size_t>(secs * 50.0 + 100.0);
   }
   const bool realtime = options_.realtime.value_or(scenario_.realtime);
 
