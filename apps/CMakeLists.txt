@@ -10,3 +10,7 @@ include(model.cmake)
 include(autopilot.cmake)
 add_executable(hilsim-companion hilsim_companion.cpp)
 target_link_libraries(hilsim-companion PRIVATE hilsim::companion_node hilsim_warnings)
+# a crash's backtrace (io/crash_report.h) names the programs' own functions
+set_target_properties(hilsim hilsim-world hilsim-companion PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(hilsim-world PRIVATE hilsim::io)
+target_link_libraries(hilsim-companion PRIVATE hilsim::io)

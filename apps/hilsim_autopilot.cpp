@@ -9,6 +9,7 @@
 
 #include "autopilot/autopilot_node.h"
 #include "autopilot/parameter_table.h"
+#include "io/crash_report.h"
 
 namespace {
 
@@ -21,6 +22,7 @@ extern "C" void on_signal(int) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  hilsim::io::install_crash_report("hilsim-autopilot");
   hilsim::autopilot::NodeOptions options;
   try {
     bool help = false;

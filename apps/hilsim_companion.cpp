@@ -7,8 +7,10 @@
 #include <exception>
 
 #include "companion/companion_node.h"
+#include "io/crash_report.h"
 
 int main(int argc, char** argv) {
+  hilsim::io::install_crash_report("hilsim-companion");
   using namespace hilsim::companion;
   CompanionOptions options;
   for (int i = 1; i < argc; ++i) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/data_dirs.h"
+#include "io/crash_report.h"
 #include "router/route_command.h"
 #include "runtime/core.h"
 #include "runtime/run_command.h"
@@ -104,6 +105,7 @@ std::function<void()> start_web(hilsim::runtime::FrameworkCore& core, const hils
 }
 
 int main(int argc, char** argv) {
+  hilsim::io::install_crash_report("hilsim");
   if (argc < 2) return usage(stderr);
   const std::string cmd = argv[1];
   if (cmd == "-h" || cmd == "--help" || cmd == "help") return usage(stdout);

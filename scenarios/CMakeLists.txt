@@ -45,10 +45,10 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-autopilot)
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/world_restart_test.sh ${PROJECT_BINARY_DIR} 24862)
   set_tests_properties(restart.world_process_killed_and_restarted PROPERTIES LABELS "faults;world" TIMEOUT 120)
   # hilsim run killed with SIGKILL: its streamed timing and truth logs hold rows up to the kill, and
-  # `hilsim report` reads them (scripts/killed_run_logs_test.sh)
-  add_test(NAME restart.killed_run_keeps_its_timing_logs
+  # `hilsim report` reads them; one that crashes (SIGSEGV) prints a backtrace (scripts/killed_run_logs_test.sh)
+  add_test(NAME restart.killed_or_crashed_run_keeps_its_logs
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/killed_run_logs_test.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(restart.killed_run_keeps_its_timing_logs PROPERTIES LABELS "faults;report" TIMEOUT 60)
+  set_tests_properties(restart.killed_or_crashed_run_keeps_its_logs PROPERTIES LABELS "faults;report" TIMEOUT 60)
   # MAVLink 2 signing on the GCS link: a signing node-mavlink GCS is answered, signed; its unsigned request is
   # rejected and counted; a key file others can read is refused (scripts/signing_test.sh)
   add_test(NAME security.signed_ground_station_link

@@ -178,6 +178,8 @@ while kill -0 "$gcs" 2>/dev/null; do
   sleep 2
   if ! kill -0 "$core" 2>/dev/null; then
     echo "demo: the hilsim core stopped: $(tail -1 "$out/core.log")"
+    # a crash report (the signal, the thread, a backtrace) is worth reading whole
+    grep -q "fatal signal" "$out/core.log" && sed -n '/fatal signal/,$p' "$out/core.log" | head -40 | sed 's/^/  /'
     kill -TERM "$gcs" 2>/dev/null
     break
   fi

@@ -2,6 +2,8 @@
 # A run killed with SIGKILL keeps its timing and truth logs (run by ctest):
 # the core streams them to disk while it runs, so the files hold every row up
 # to the last half second before the kill, and `hilsim report` reads them.
+# Then a run that crashes (SIGSEGV) says where, with a backtrace, and keeps
+# its logs too.
 #   scripts/killed_run_logs_test.sh BUILD_DIR
 set -uo pipefail
 build=$1
@@ -40,4 +42,25 @@ if ! "$build/apps/hilsim" report "$work/t" --out "$work/report" > "$work/report.
   status=1
 fi
 grep -m1 "T_sns" "$work/report.txt" || { echo "the report has no T_sns line"; cat "$work/report.txt"; status=1; }
+
+# a crash: the fatal signal, the thread and a backtrace on stderr, the logs kept
+rm -rf "$work/t"
+"$build/apps/hilsim" run "$work/scenario.yaml" --timing-log "$work/t" --quiet > "$work/core.txt" 2> "$work/crash.log" &
+core=$!
+sleep 3
+kill -SEGV "$core"
+wait "$core"
+rc=$?
+if [ "$rc" -ne $((128 + 11)) ]; then echo "the crashed run exited $rc, not by SIGSEGV (139)"; status=1; fi
+if grep -q "hilsim: fatal signal 11 (SEGV) in thread '.*'; backtrace:" "$work/crash.log" &&
+   grep -q "hilsim(.*main" "$work/crash.log"; then
+  echo "crash report: $(grep -m1 'fatal signal' "$work/crash.log"), $(grep -c '^/' "$work/crash.log") frames"
+else
+  echo "no crash report with a backtrace on stderr:"
+  cat "$work/crash.log"
+  status=1
+fi
+rows=$(($(wc -l < "$work/t/truth_v.csv" 2>/dev/null || echo 1) - 1))
+echo "truth_v.csv after the crash: $rows rows"
+[ "$rows" -ge 50 ] || { echo "the crashed run lost its truth log"; status=1; }
 exit "$status"
