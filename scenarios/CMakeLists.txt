@@ -88,6 +88,9 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
   add_test(NAME case_study.vision_landing_in_the_morning COMMAND ${demo} --lighting morning --out ${cs_out}/cs-morning)
   add_test(NAME case_study.vision_landing_overcast COMMAND ${demo} --lighting overcast --out ${cs_out}/cs-overcast)
   add_test(NAME case_study.vision_landing_at_night COMMAND ${demo} --lighting night --out ${cs_out}/cs-night)
+  # the companion killed (SIGKILL) in the descent and started again: the new one finds the pad and the landing ends on it
+  add_test(NAME case_study.companion_killed_and_restarted
+           COMMAND ${demo} --restart-companion 30 --out ${cs_out}/cs-companion-restart)
   # three vehicles on three pads at once, three companions, one ground station
   add_test(NAME case_study.three_vehicles_three_pads
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/case_study_fleet.sh --build ${PROJECT_BINARY_DIR} --out ${cs_out}/cs-fleet)
@@ -95,7 +98,7 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim-companion AND TARGET hilsim-autopilot)
                        case_study.offset_approach_stronger_wind case_study.walker_crosses_the_pad
                        case_study.vision_landing_at_dusk case_study.vision_landing_in_fog
                        case_study.vision_landing_in_the_morning case_study.vision_landing_overcast
-                       case_study.vision_landing_at_night
+                       case_study.vision_landing_at_night case_study.companion_killed_and_restarted
                        case_study.three_vehicles_three_pads
                        PROPERTIES LABELS case_study TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

@@ -13,7 +13,7 @@
 #                   [--approach N,E,H] [--seed N] [--wind N,E] [--max-error-cm C] [--max-descent-s S]
 #                   [--crossing] [--lighting noon|morning|dusk|overcast|fog|night] [--noise STD]
 #                   [--autopilot reference|px4] [--px4 PX4_BUILD_DIR]
-#                   [--web [ADDR:]PORT] [--out DIR] [--build DIR] [--no-setup]
+#                   [--web [ADDR:]PORT] [--restart-companion S] [--out DIR] [--build DIR] [--no-setup]
 # --web: serve the live 3D view while it flies (e.g. --web 8080, then open
 # http://127.0.0.1:8080/; docs/web.md).
 # --crossing: someone (a 1.7 m box, not solid) walks back and forth across
@@ -25,6 +25,9 @@
 # --approach: the approach point from the pad (default 2,6,12, the paper's);
 # --cpu-cap / --rate-hz / --pair: the companion as a slower computer, its
 # measurement paired with the estimate at capture or at release (docs/case-study.md).
+# --restart-companion S: the companion is killed (SIGKILL) S wall seconds in
+# and a new one started 2 s later (its log: companion-restarted.csv); the
+# landing must still succeed (docs/reliability.md).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 guidance=landing-target
@@ -43,6 +46,7 @@ crossing=0
 lighting=""
 noise=""
 web_args=()
+restart_companion=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --guidance) guidance="$2"; shift 2 ;;
@@ -62,6 +66,7 @@ while [ $# -gt 0 ]; do
     --lighting) lighting="$2"; shift 2 ;;
     --noise) noise="$2"; shift 2 ;;
     --web) web_args=(--web "$2"); shift 2 ;;
+    --restart-companion) restart_companion="$2"; shift 2 ;;
     --no-setup) setup=0; shift ;;
     -h|--help) sed -n 2,30p "$0"; exit 0 ;;
     *) echo "demo: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -174,8 +179,20 @@ fi
 # progress while it flies: the autopilot's and the companion's events as they come
 shown_a=0
 shown_c=0
+started=$SECONDS
 while kill -0 "$gcs" 2>/dev/null; do
   sleep 2
+  if [ -n "$restart_companion" ] && [ $((SECONDS - started)) -ge "$restart_companion" ]; then
+    restart_companion=""
+    echo "demo: killing the companion (SIGKILL) at $((SECONDS - started)) s; a new one in 2 s"
+    kill -KILL "$companion" 2>/dev/null
+    wait "$companion" 2>/dev/null
+    sleep 2
+    "$bin/hilsim-companion" -i 0 --guidance "$guidance" --log "$out/companion-restarted.csv" \
+      --exit-when-landed "${companion_extra[@]}" > "$out/companion-restarted.txt" 2>> "$out/companion.log" &
+    companion=$!
+    pids+=("$companion")
+  fi
   if ! kill -0 "$core" 2>/dev/null; then
     echo "demo: the hilsim core stopped: $(tail -1 "$out/core.log")"
     # a crash report (the signal, the thread, a backtrace) is worth reading whole
@@ -207,6 +224,19 @@ echo "== ground station (through hilsim's router) =="
 cat "$out/gcs.jsonl"
 echo "== companion =="
 cat "$out/companion.txt"
+restarted_ok=1
+if [ -f "$out/companion-restarted.txt" ]; then
+  echo "== the restarted companion =="
+  cat "$out/companion-restarted.txt"
+  # it must have found the pad again (and, with landing-target guidance, told the autopilot)
+  seen=$(sed -n 's/.*pad seen in \([0-9.]*\) %.*/\1/p' "$out/companion-restarted.txt")
+  sent=$(sed -n 's/.* \([0-9][0-9]*\) LANDING_TARGET sent.*/\1/p' "$out/companion-restarted.txt")
+  if ! awk -v p="${seen:-0}" 'BEGIN { exit !(p > 0) }' ||
+     { [ "$guidance" = landing-target ] && [ "${sent:-0}" -eq 0 ]; }; then
+    echo "demo: FAILED — the restarted companion did not take over (pad seen ${seen:-0} %, ${sent:-0} LANDING_TARGET sent)"
+    restarted_ok=0
+  fi
+fi
 echo
 "$python" tools/report/case_study.py --timing "$out/timing" --companion "$out/companion.csv" --out "$out" \
   --pad 0,0 --approach="${approach%,*}" --approach-height "$approach_h" --max-error-cm "$max_error" --max-descent-s "$max_descent"
@@ -214,6 +244,7 @@ result=$?
 "$bin/hilsim" report "$out/timing" --out "$out/timing-figures" --warmup 100 > "$out/timing-report.txt" 2>&1
 echo "timing report (L_sim, T_sns, T_se): $out/timing-report.txt, figures in $out/timing-figures/"
 [ -f "$out/web/web-top.png" ] && echo "live view screenshots: $out/web/web-follow.png, $out/web/web-top.png"
+[ "$restarted_ok" = 1 ] || exit 1
 if [ "$gcs_status" -ne 0 ]; then
   echo "demo: FAILED — the ground station did not see the mission through (see $out/gcs.jsonl and $out/*.log)"
   exit 1
