@@ -63,5 +63,17 @@ if grep -q "\[uav2\] fault:" "$work/core.log"; then
   echo "uav2 got a fault it was not given"
   status=1
 fi
+# the untouched vehicle's timing around the fault (printed, not asserted: wall-clock figures)
+/usr/bin/python3 - "$work/t/core_uav2.csv" <<'PY' || true
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def gaps(sel):
+    t = [int(r["t_sns_tx_ns"]) for r in rows if sel(int(r["sim_time_us"]))]
+    d = sorted((b - a) / 1e3 for a, b in zip(t, t[1:]))
+    return (d[len(d) // 2], d[int(0.99 * (len(d) - 1))], len(d)) if d else (0, 0, 0)
+b, a = gaps(lambda us: 10e6 <= us < 30e6), gaps(lambda us: us >= 30e6)
+print(f"uav2 T_sns (speed 4: 1000 us nominal) p50/p99: {b[0]:.1f}/{b[1]:.1f} us before the fault on uav1 ({b[2]}), "
+      f"{a[0]:.1f}/{a[1]:.1f} us after ({a[2]})")
+PY
 [ "$status" -eq 0 ] || { echo "--- gcs log"; cat "$work/gcs.log"; echo "--- core log"; tail -30 "$work/core.log"; }
 exit "$status"
