@@ -14,6 +14,10 @@ namespace hilsim::autopilot {
 
 namespace {
 
+// a command's float parameter that names a message: a whole number in MAVLink 2's 24-bit id range
+// (anything else, a huge float included, is refused before it is converted)
+bool message_id(double id) { return std::isfinite(id) && id >= 0 && id < 16777216.0; }
+
 constexpr std::uint32_t kMsgIdMissionSetCurrent = 41;  // not in the message set; payload: seq u16, target sys, comp
 constexpr std::size_t kStatusTextChunk = 50;
 
@@ -310,14 +314,14 @@ void MavlinkServices::handle_command(int link, const CommandRequest& req, std::u
   switch (req.command) {
     case mavlink::MAV_CMD_SET_MESSAGE_INTERVAL: {
       const double id = req.param[0], interval = req.param[1];
-      const bool ok = std::isfinite(id) && std::isfinite(interval) && id >= 0 &&
+      const bool ok = message_id(id) && std::isfinite(interval) && std::abs(interval) < 1e15 &&
                       l.streams.set_interval(static_cast<std::uint32_t>(id), std::llround(interval), t_us);
       outcome.result = ok ? CommandResult::kAccepted : CommandResult::kUnsupported;
       break;
     }
     case mavlink::MAV_CMD_REQUEST_MESSAGE: {
       const double id = req.param[0];
-      if (!std::isfinite(id) || id < 0 || !TelemetryStreams::streamable(static_cast<std::uint32_t>(id))) {
+      if (!message_id(id) || !TelemetryStreams::streamable(static_cast<std::uint32_t>(id))) {
         outcome.result = CommandResult::kUnsupported;
       } else if (!write_telemetry(static_cast<std::uint32_t>(id), telemetry_input(t_us), config_.identity, out)) {
         outcome.result = CommandResult::kFailed;

@@ -47,7 +47,7 @@ ApiResponse ControlApi::post(const std::string& target, const std::string& body)
   json j;
   try {
     j = json::parse(body);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // not JSON, or a number no double holds (out_of_range)
     return fail(400, std::string("the body is not JSON: ") + e.what());
   }
   if (!j.is_object()) return fail(400, "the body must be a JSON object");

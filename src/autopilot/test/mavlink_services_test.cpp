@@ -101,6 +101,15 @@ TEST_F(ServicesTest, QgcConnectSequence) {
   ASSERT_EQ(ack.size(), 1u);
   EXPECT_EQ(ack[0].result, MAV_RESULT_UNSUPPORTED);
   gcs_out().clear();
+  // a message id no uint32 holds, asked for and given an interval (found by autopilot_inputs_fuzz:
+  // the float was converted before it was checked): refused, no undefined conversion
+  for (const std::uint16_t cmd : {MAV_CMD_REQUEST_MESSAGE, MAV_CMD_SET_MESSAGE_INTERVAL}) {
+    send(command(cmd, 1.3e10f), 8000);
+    ack = messages<CommandAck>(gcs_out());
+    ASSERT_EQ(ack.size(), 1u);
+    EXPECT_NE(ack[0].result, MAV_RESULT_ACCEPTED);
+    gcs_out().clear();
+  }
 
   // 3. the whole parameter list, every index once with the right count
   ParamRequestList list;

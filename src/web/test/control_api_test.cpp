@@ -30,6 +30,8 @@ TEST(ControlApi, BadInputIsRefusedWithAMessageNamingWhatIsWrong) {
   };
   expect("/api/sim", "not json", 400, "not JSON");
   expect("/api/sim", "[1, 2]", 400, "JSON object");
+  // a number no double holds (found by control_api_fuzz: it escaped as out_of_range)
+  expect("/api/sim", R"({"action": "speed", "value": 8e888})", 400, "not JSON");
   expect("/api/sim", "{}", 400, "'action' missing");
   expect("/api/sim", R"({"action": "fly"})", 400, "unknown action 'fly'");
   expect("/api/sim", R"({"action": "speed"})", 400, "'value' missing");
