@@ -10,23 +10,8 @@
 # needs HILSIM_PX4_BUILD=<PX4-Autopilot>/build/px4_sitl_default; without it exit 77 (skipped).
 set -u
 build=$(cd "$1" && pwd)
-src=$(cd "$(dirname "$0")/.." && pwd)
-px4=${HILSIM_PX4_BUILD:-}
-if [ -z "$px4" ]; then
-  echo "SKIP: HILSIM_PX4_BUILD is not set (a PX4 build: <PX4-Autopilot>/build/px4_sitl_default; see docs/autopilots/px4.md)"
-  exit 77
-fi
-[ -x "$px4/bin/px4" ] || { echo "FAIL: HILSIM_PX4_BUILD=$px4 has no bin/px4"; exit 1; }
 instance=6
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  pkill -KILL -f "$px4/bin/px4 -d -i $instance" 2>/dev/null
-  wait 2>/dev/null
-  [ "${KEEP:-}" = 1 ] || rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/px4_test_common.sh"
 status=0
 fail() { echo "FAIL: $*"; status=1; }
 cd "$work"

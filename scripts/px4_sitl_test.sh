@@ -14,26 +14,8 @@
 # without it: exit 77, which ctest reports as skipped, never as passed.
 set -u
 build=$1 model=$2 envfile=${3:-}
-src=$(cd "$(dirname "$0")/.." && pwd)
-px4=${HILSIM_PX4_BUILD:-}
-if [ -z "$px4" ]; then
-  echo "SKIP: HILSIM_PX4_BUILD is not set (a PX4 build: <PX4-Autopilot>/build/px4_sitl_default; see docs/autopilots/px4.md)"
-  exit 77
-fi
-if [ ! -x "$px4/bin/px4" ] || [ ! -d "$px4/etc" ]; then
-  echo "FAIL: HILSIM_PX4_BUILD=$px4 has no bin/px4 and etc/ (build it with make px4_sitl_default)"
-  exit 1
-fi
 instance=7                      # PX4 -i 7: TCP 4567, sysid 8, MAVLink UDP 18577 -> 14550
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  pkill -KILL -f "$px4/bin/px4 -d -i $instance" 2>/dev/null
-  wait 2>/dev/null
-  [ "${KEEP:-}" = 1 ] || rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/px4_test_common.sh"
 cd "$work"
 mkdir px4
 ln -s "$px4/etc" px4/etc

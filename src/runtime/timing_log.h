@@ -163,7 +163,6 @@ class TruthTrack {
     }
     next_due_us_ = s.sim_time_us + interval_us_;
   }
-  void finish() {}  // every row is final when recorded
   std::uint64_t rows_written() const { return ring_.rows_written(); }
   std::uint64_t rows_overwritten() const { return ring_.rows_overwritten(); }
   const RowRing<TruthSample>& ring() const { return ring_; }
@@ -211,7 +210,7 @@ class CsvRingStream {
     ring.release(next_);
     check();
   }
-  // the writer has stopped (and finish()ed): the rest, then the file is closed
+  // the writer has stopped (a TimingLog finish()ed): the rest, then the file is closed
   void close() {
     pump();
     if (f_ && std::fclose(f_) != 0) {
@@ -223,7 +222,6 @@ class CsvRingStream {
   bool open() const { return f_ != nullptr; }  // false once a write failed
   std::uint64_t streamed() const { return next_; }
   std::uint64_t lost() const { return log_.ring().dropped(); }
-  const std::string& path() const { return path_; }
 
  private:
   void check() {
