@@ -5,7 +5,7 @@
 # keeps one vehicle hovering for the whole run), for MINUTES minutes. The
 # core's memory (RSS) is sampled every 10 s; at the end the core is stopped
 # with SIGTERM and its timing logs compared: L_sim and T_sns over the first
-# and the last fifth of the run (the first and last 5 minutes of an hour).
+# and the last 5 minutes of the run (a fifth of it when shorter than 25 min).
 # Writes out/soak/soak.json and out/soak/soak.png.
 #   scripts/soak.sh [MINUTES] [VEHICLES] [BUILD_DIR]      e.g. scripts/soak.sh 60 15
 set -uo pipefail
@@ -72,13 +72,14 @@ for i in range(1, n + 1):
     r = np.loadtxt(path, delimiter=",", skiprows=1, usecols=(1, 2, 5), ndmin=2)  # sim_time_us, t_act_rx, t_sns_tx
     exchanges += len(r)
     end = r[-1, 0] / 1e6
-    fifth = end / 5
+    fifth = min(300.0, end / 5)
     rows = np.column_stack([r[:, 0] / 1e6, r[:, 1], r[:, 2]])
     a, b = window_stats(rows, 10, 10 + fifth)
     c, d = window_stats(rows, end - fifth, end)
     first_l.append(a); first_t.append(b); last_l.append(c); last_t.append(d)
 pct = lambda x, q: float(np.percentile(np.concatenate(x), q)) if x else None
 res = {
+    "window_s": min(300.0, (rss[-1, 0] if len(rss) else 0) / 5),
     "minutes": (rss[-1, 0] / 60) if len(rss) else 0, "vehicles": n, "exchanges": exchanges,
     "rss_kib_first": int(rss[0, 1]) if len(rss) else None, "rss_kib_last": int(rss[-1, 1]) if len(rss) else None,
     "rss_kib_max": int(rss[:, 1].max()) if len(rss) else None,
@@ -97,7 +98,7 @@ import matplotlib.pyplot as plt
 fig, ax = plt.subplots(1, 2, figsize=(11, 4))
 ax[0].plot(rss[:, 0] / 60, rss[:, 1] / 1024)
 ax[0].set_xlabel("minutes"); ax[0].set_ylabel("core RSS (MiB)"); ax[0].set_title(f"memory, {n} vehicles"); ax[0].grid(alpha=.3)
-for data, label in ((first_l, "first fifth"), (last_l, "last fifth")):
+for data, label in ((first_l, "first window"), (last_l, "last window")):
     if data:
         x = np.sort(np.concatenate(data)); ax[1].plot(x, np.linspace(0, 1, len(x)), label=label)
 ax[1].set_xscale("log"); ax[1].set_xlabel("L_sim (us)"); ax[1].set_ylabel("fraction"); ax[1].set_title("L_sim, first vs last"); ax[1].legend(); ax[1].grid(alpha=.3)

@@ -1,5 +1,9 @@
 #include "io/endpoint.h"
 
+#include <poll.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <utility>
 
 #include "io/reactor.h"
@@ -39,6 +43,18 @@ bool Endpoint::send(const std::uint8_t* frame, std::size_t len) {
 void Endpoint::uncork() {
   if (corked_ > 0 && --corked_ > 0) return;
   if (!write_armed_ && !tx_.empty()) flush_tx();
+}
+
+bool Endpoint::drain_tx(TimeNs deadline_ns) {
+  for (;;) {
+    flush_tx();  // a cork does not hold a final drain
+    if (tx_.empty() || !connected() || fd() < 0) return tx_.empty();
+    const TimeNs left_ns = deadline_ns - reactor_.now_ns();
+    if (left_ns <= 0) return false;
+    pollfd p{fd(), POLLOUT, 0};
+    const int wait_ms = static_cast<int>(std::clamp<TimeNs>(left_ns / kNsPerMs, 1, 1000));
+    if (poll(&p, 1, wait_ms) < 0 && errno != EINTR) return false;
+  }
 }
 
 void Endpoint::register_fd() {

@@ -112,6 +112,10 @@ class Endpoint : public Pollable {
   virtual bool connected() const = 0;
   // frames waiting in the transmit queue now (capacity: config().tx_queue_frames)
   virtual std::size_t tx_queue_depth() const { return tx_.frames(); }
+  // for a link that is about to stop: write what is queued, waiting for the
+  // fd to take it until deadline_ns (monotonic) at most -- a slow reader still
+  // gets a run's last frames. true when nothing is left queued.
+  virtual bool drain_tx(TimeNs deadline_ns);
 
   const EndpointConfig& config() const { return config_; }
   Reactor& reactor() const { return reactor_; }

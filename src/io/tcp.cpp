@@ -235,6 +235,12 @@ std::size_t TcpServerEndpoint::tx_queue_depth() const {
   return most;
 }
 
+bool TcpServerEndpoint::drain_tx(TimeNs deadline_ns) {
+  bool all = true;
+  for (const auto& c : clients_) all = c->drain_tx(deadline_ns) && all;
+  return all;
+}
+
 std::vector<TcpConnection*> TcpServerEndpoint::clients() const {
   std::vector<TcpConnection*> out;
   out.reserve(clients_.size());

@@ -78,6 +78,8 @@ class TcpServerEndpoint final : public Endpoint {
   const EndpointStats& stats() const override;
   // the fullest client queue
   std::size_t tx_queue_depth() const override;
+  // every client's queue
+  bool drain_tx(TimeNs deadline_ns) override;
 
   std::uint16_t local_port() const override { return local_port_; }
   std::size_t client_count() const { return clients_.size(); }

@@ -163,14 +163,7 @@ std::string EndpointHub::format_stats() const {
     out += line;
     auto impaired = [&](const char* way, const ImpairedPath* path) {
       if (!path) return;
-      const ImpairmentCounters& k = path->counters();
-      std::snprintf(line, sizeof line,
-                    "  %-20s impaired %s (%s): %llu frames, lost %llu, overflow %llu, duplicated %llu, reordered "
-                    "%llu, delivered %llu\n",
-                    "", way, path->config().describe().c_str(), static_cast<unsigned long long>(k.frames),
-                    static_cast<unsigned long long>(k.lost), static_cast<unsigned long long>(k.overflow),
-                    static_cast<unsigned long long>(k.duplicated), static_cast<unsigned long long>(k.reordered),
-                    static_cast<unsigned long long>(k.delivered));
+      std::snprintf(line, sizeof line, "  %-20s %s\n", "", path->summary(way).c_str());
       out += line;
     };
     if (a->link) {

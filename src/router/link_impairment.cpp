@@ -75,6 +75,19 @@ int LinkImpairment::admit(TimeNs now_ns, std::size_t bytes, std::size_t in_fligh
   return 1;
 }
 
+std::string ImpairedPath::summary(const char* way) const {
+  const ImpairmentCounters& k = counters();
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "impaired %s (%s): %llu frames, lost %llu, overflow %llu, duplicated %llu, reordered %llu, delivered "
+                "%llu",
+                way, config().describe().c_str(), static_cast<unsigned long long>(k.frames),
+                static_cast<unsigned long long>(k.lost), static_cast<unsigned long long>(k.overflow),
+                static_cast<unsigned long long>(k.duplicated), static_cast<unsigned long long>(k.reordered),
+                static_cast<unsigned long long>(k.delivered));
+  return line;
+}
+
 ImpairedPath::ImpairedPath(io::Reactor& reactor, const ImpairmentConfig& config, Sink sink)
     : reactor_(reactor), impairment_(config), sink_(std::move(sink)) {
   const std::size_t n = std::max<std::size_t>(config.max_queue_frames, 2);

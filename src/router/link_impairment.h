@@ -99,6 +99,8 @@ class ImpairedPath {
   std::size_t in_flight() const { return heap_.size(); }
   const ImpairmentCounters& counters() const { return impairment_.counters(); }
   const ImpairmentConfig& config() const { return impairment_.config(); }
+  // "impaired in (loss 5 %): 23 frames, lost 3, overflow 0, duplicated 1, reordered 0, delivered 21"
+  std::string summary(const char* way) const;
 
  private:
   struct Held {

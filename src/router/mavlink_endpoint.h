@@ -24,6 +24,7 @@
 #include "io/reactor.h"
 #include "mavlink/frame.h"
 #include "mavlink/parser.h"
+#include "router/link_impairment.h"
 
 namespace hilsim::router {
 
@@ -43,8 +44,22 @@ class MavlinkEndpoint {
   // the endpoint's up / down events (the parser is already reset on a down)
   void set_link_handler(io::Endpoint::LinkHandler handler) { link_handler_ = std::move(handler); }
 
-  // queue one frame; false when the endpoint refused it (counted in its stats)
-  bool send(const mavlink::Frame& frame) { return endpoint_->send(frame.data(), frame.size()); }
+  // impair the link (router/link_impairment.h): `in` the frames the peer
+  // sends (delivered late, with their release time as rx time), `out` the
+  // frames sent to it. A config with nothing set leaves that way alone.
+  void impair(const ImpairmentConfig& in, const ImpairmentConfig& out);
+  const ImpairedPath* rx_impaired() const { return rx_impaired_.get(); }
+  const ImpairedPath* tx_impaired() const { return tx_impaired_.get(); }
+
+  // queue one frame; false when the endpoint refused it (counted in its
+  // stats). On an impaired link: true once the impairment took it.
+  bool send(const mavlink::Frame& frame) {
+    if (tx_impaired_) {
+      tx_impaired_->push(frame);
+      return true;
+    }
+    return endpoint_->send(frame.data(), frame.size());
+  }
 
   io::Endpoint& endpoint() { return *endpoint_; }
   const io::Endpoint& endpoint() const { return *endpoint_; }
@@ -60,6 +75,7 @@ class MavlinkEndpoint {
   std::function<void()> after_read_;
   io::Endpoint::LinkHandler link_handler_;
   mavlink::Parser parser_;
+  std::unique_ptr<ImpairedPath> rx_impaired_, tx_impaired_;
 };
 
 }  // namespace hilsim::router

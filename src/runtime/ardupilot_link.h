@@ -28,6 +28,9 @@ class ArduPilotJsonLink final : public AutopilotLink {
   bool carries_mavlink() const override { return false; }
   bool send_mavlink(const mavlink::Frame&) override { return false; }
   std::size_t tx_queue_depth() const override { return endpoint_ ? endpoint_->tx_queue_depth() : 0; }
+  void drain_tx(TimeNs deadline_ns) override {
+    if (endpoint_) endpoint_->drain_tx(deadline_ns);
+  }
   bool autopilot_starts() const override { return true; }
   std::uint16_t bound_port() const override { return bound_port_; }
   const AutopilotLinkStats& stats() const override { return stats_; }

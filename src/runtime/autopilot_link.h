@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "common/time.h"
 #include "io/reactor.h"
@@ -84,6 +85,10 @@ class AutopilotLink {
   virtual bool send_mavlink(const mavlink::Frame& frame) = 0;
   // messages waiting in the endpoint's transmit queue
   virtual std::size_t tx_queue_depth() const = 0;
+  // the link stops: write what is still queued, until deadline_ns at most (Endpoint::drain_tx)
+  virtual void drain_tx(TimeNs /*deadline_ns*/) {}
+  // what the link's impairments did, a line per way ("impaired in (...): N frames, lost K, ..."); empty: none
+  virtual std::string impairment_summary() const { return {}; }
   // a board needs one sensor message before it sends its first actuator message
   // (PX4 HITL); ArduPilot starts the exchange itself
   virtual bool autopilot_starts() const = 0;

@@ -455,6 +455,15 @@ void FrameworkCore::print_summary(std::FILE* out) const {
                build_s_, run_cpu_s_, wall_s_ > 0 ? 100.0 * run_cpu_s_ / wall_s_ : 0.0,
                vehicle_sim_s > 0 ? 1e3 * run_cpu_s_ / vehicle_sim_s : 0.0, peak_rss_mib(),
                vehicles > 0 ? peak_rss_mib() * 1024.0 / vehicles : 0.0);
+  for (const auto& s : sessions_) {
+    // an impaired autopilot link: what the impairment did, each way
+    const std::string lines = s->link() ? s->link()->impairment_summary() : std::string();
+    for (std::size_t at = 0; at < lines.size();) {
+      const std::size_t end = lines.find('\n', at);
+      std::fprintf(out, "  %-12s autopilot link %s\n", s->name().c_str(), lines.substr(at, end - at).c_str());
+      at = end == std::string::npos ? lines.size() : end + 1;
+    }
+  }
   if (gs_) {
     // every router endpoint: what came in (and was refused), what went out, what a lossy link did
     const std::string eps = gs_->format_endpoint_stats();

@@ -45,6 +45,13 @@ void Px4HilLink::open(io::Reactor& reactor, AutopilotLinkListener& listener) {
   link_ = std::make_unique<router::MavlinkEndpoint>(
       reactor, std::move(endpoint), [this](const mavlink::Frame& f, TimeNs rx_ns) { on_frame(f, rx_ns); });
   link_->set_input_gate([this](TimeNs rx_ns) { return listener_->accept_input(rx_ns); });
+  if (l.impair.in.any() || l.impair.out.any()) {
+    link_->impair(l.impair.in, l.impair.out);
+    const std::string line =
+        "autopilot link impaired: " + (l.impair.in.any() ? "in " + l.impair.in.describe() : std::string("in none")) +
+        "; " + (l.impair.out.any() ? "out " + l.impair.out.describe() : std::string("out none"));
+    listener_->link_log(line.c_str());
+  }
   link_->set_link_handler([this](io::Endpoint&, io::LinkEvent ev) {
     if (ev == io::LinkEvent::kUp)
       listener_->on_link_up();
@@ -52,6 +59,14 @@ void Px4HilLink::open(io::Reactor& reactor, AutopilotLinkListener& listener) {
       listener_->on_link_down();
   });
   if (up_at_open) listener_->on_link_up();
+}
+
+std::string Px4HilLink::impairment_summary() const {
+  std::string out;
+  if (!link_) return out;
+  if (const router::ImpairedPath* p = link_->rx_impaired()) out += p->summary("in") + "\n";
+  if (const router::ImpairedPath* p = link_->tx_impaired()) out += p->summary("out") + "\n";
+  return out;
 }
 
 const AutopilotLinkStats& Px4HilLink::stats() const {

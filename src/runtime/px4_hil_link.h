@@ -39,6 +39,13 @@ class Px4HilLink final : public AutopilotLink {
   bool carries_mavlink() const override { return true; }
   bool send_mavlink(const mavlink::Frame& frame) override;
   std::size_t tx_queue_depth() const override { return link_ ? link_->endpoint().tx_queue_depth() : 0; }
+  std::string impairment_summary() const override;
+  // the link's impairments each way (nullptr: that way is not impaired)
+  const router::ImpairedPath* rx_impaired() const { return link_ ? link_->rx_impaired() : nullptr; }
+  const router::ImpairedPath* tx_impaired() const { return link_ ? link_->tx_impaired() : nullptr; }
+  void drain_tx(TimeNs deadline_ns) override {
+    if (link_) link_->endpoint().drain_tx(deadline_ns);
+  }
   bool autopilot_starts() const override { return false; }
   std::uint16_t bound_port() const override { return bound_port_; }
   const AutopilotLinkStats& stats() const override;

@@ -20,11 +20,13 @@ SyncMode parse_sync(const ConfigNode& node, const std::string& key, SyncMode fal
   return SyncMode::kSimulatorDriven;
 }
 
-LinkConfig parse_link(const ConfigNode& node) {
+LinkImpairments parse_impairments(const ConfigNode& n, std::uint64_t default_seed);
+
+LinkConfig parse_link(const ConfigNode& node, std::uint64_t impair_seed) {
   LinkConfig link;
   if (!node.defined()) return link;
   node.expect_keys({"kind", "host", "port", "device", "baud", "rate_hz", "ground_truth", "timeout_s", "warmup_period_s",
-                    "route_mavlink"});
+                    "route_mavlink", "impair"});
   const std::string kind =
       node.get_choice("kind", "px4-sitl", {"none", "px4-sitl", "px4-sitl-udp", "px4-hitl", "ardupilot-json"});
   if (kind == "none")
@@ -61,6 +63,11 @@ LinkConfig parse_link(const ConfigNode& node) {
   if (link.kind == LinkKind::kPx4HitlSerial && link.send_ground_truth)
     node["ground_truth"].fail(
         "ground truth (HIL_STATE_QUATERNION) must stay off in HITL: it overwrites the board's estimates");
+  if (node.has("impair")) {
+    if (link.kind == LinkKind::kNone || link.kind == LinkKind::kArduPilotJson)
+      node["impair"].fail("link impairments act on MAVLink frames: a px4-sitl, px4-sitl-udp or px4-hitl link");
+    link.impair = parse_impairments(node["impair"], impair_seed);
+  }
   return link;
 }
 
@@ -283,7 +290,19 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       vc.model = v.get_string("model", vc.model);
       vc.pose = count == 1 ? base_pose : formation_pose(v["formation"], base_pose, k, count);
       if (v.has("sync")) vc.sync = parse_sync(v, "sync", sc.sync);
-      vc.link = parse_link(v["link"]);
+      vc.link = parse_link(v["link"], sc.seed * 1000 + 500 + static_cast<std::uint64_t>(vc.instance));
+      {
+        // a lockstep peer waits for every frame: a lost one is a stall, not a lossy link
+        const bool hitl = vc.link.kind == LinkKind::kPx4HitlSerial;
+        const SyncMode sync = vc.sync.value_or(hitl ? SyncMode::kSimulatorDriven : sc.sync);
+        const router::ImpairmentConfig* ways[] = {&vc.link.impair.in, &vc.link.impair.out};
+        for (const router::ImpairmentConfig* w : ways)
+          if (sync != SyncMode::kSimulatorDriven && (w->loss_pct > 0 || w->duplicate_pct > 0 || w->reorder_pct > 0))
+            v["link"]["impair"].fail(
+                std::string("loss, duplicates and reordering on a ") + to_string(sync) +
+                " link would stall it (the autopilot waits for each exchange's sensors): use latency_ms, jitter_ms "
+                "and rate_kbps here, or a simulator-driven link (px4-hitl, sync: simulator-driven)");
+      }
       if (vc.link.any_port)
         vc.link.port = 0;  // the OS picks one per vehicle
       else if (vc.link.port == 0)

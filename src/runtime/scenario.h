@@ -42,6 +42,15 @@ struct Pose {
   double yaw_deg = 0;
 };
 
+// link impairments on a router endpoint (router/link_impairment.h), read from
+//   impair: {loss_pct: 5, latency_ms: 40, jitter_ms: 10, duplicate_pct: 0,
+//            reorder_pct: 0, rate_kbps: 0, seed: N, direction: both | in | out}
+// `in`: what the endpoint's peer says, on its way to the router; `out`: what
+// the peer is sent. Seeds default to the scenario's seed and the endpoint's place.
+struct LinkImpairments {
+  router::ImpairmentConfig in, out;
+};
+
 struct LinkConfig {
   LinkKind kind = LinkKind::kPx4SitlTcp;
   std::string host = "127.0.0.1";
@@ -61,15 +70,11 @@ struct LinkConfig {
   // On by default for HITL, where the board's one serial link carries all
   // its MAVLink and the router is the path (the paper's Data Router).
   bool route_mavlink = false;
-};
-
-// link impairments on a router endpoint (router/link_impairment.h), read from
-//   impair: {loss_pct: 5, latency_ms: 40, jitter_ms: 10, duplicate_pct: 0,
-//            reorder_pct: 0, rate_kbps: 0, seed: N, direction: both | in | out}
-// `in`: what the endpoint's peer says, on its way to the router; `out`: what
-// the peer is sent. Seeds default to the scenario's seed and the endpoint's place.
-struct LinkImpairments {
-  router::ImpairmentConfig in, out;
+  // `impair: {...}` on the link itself (PX4 links): `in` what the autopilot
+  // sends, `out` what it is sent -- a USB hub's or a network's latency, a
+  // radio's loss. Loss, duplicates and reordering only where nothing waits
+  // for every frame (simulator-driven, e.g. HITL); lockstep takes delays.
+  LinkImpairments impair;
 };
 
 // a ground station or extra router endpoint: a spec string, or

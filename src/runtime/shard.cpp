@@ -21,6 +21,8 @@ void sleep_until_ns(TimeNs t_ns) {
 // shorter quiet spans are not worth a sleep; longer ones are slept in pieces (stop requests)
 constexpr TimeNs kMinQuietSleepNs = 20 * kNsPerUs;
 constexpr TimeNs kMaxQuietSleepNs = 50 * kNsPerMs;
+// how long a stopping shard waits for its links to take what they still queue
+constexpr TimeNs kStopDrainNs = 100 * kNsPerMs;
 
 }  // namespace
 
@@ -70,12 +72,17 @@ void Shard::run() {
   configure_current_thread(ThreadRole::kSim, options_.name, options_.realtime, options_.cpu);
   if (periodic_) {
     run_periodic();
-    return;
-  }
-  if (options_.busy_poll) {
+  } else if (options_.busy_poll) {
     while (!stop_.load(std::memory_order_acquire)) reactor_.run_once(0);
-    return;
+  } else {
+    run_paced();
   }
+  // written, not thrown away at close: the last exchange of a run reaches its peer
+  const TimeNs deadline = io::monotonic_now_ns() + kStopDrainNs;
+  for (VehicleSession* s : sessions_) s->drain_link(deadline);
+}
+
+void Shard::run_paced() {
   while (!stop_.load(std::memory_order_acquire)) {
     // every session held by its speed cap: sleep to the first one's mark and
     // read what came then -- one wake-up per exchange, not one for the

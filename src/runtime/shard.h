@@ -70,6 +70,7 @@ class Shard {
  private:
   void run();
   void run_periodic();
+  void run_paced();
   TimeNs quiet_until_ns() const;
 
   ShardOptions options_;

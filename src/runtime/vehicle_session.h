@@ -173,6 +173,11 @@ class VehicleSession final : private AutopilotLinkListener {
   std::uint16_t bound_port() const { return link_ ? link_->bound_port() : 0; }
   // the autopilot link (nullptr for `link: none`)
   const AutopilotLink* link() const { return link_.get(); }
+  // the shard stops: the link writes what it still holds (a board reading
+  // slowly gets the run's last exchange), until deadline_ns at most; owning thread
+  void drain_link(TimeNs deadline_ns) {
+    if (link_) link_->drain_tx(deadline_ns);
+  }
 
  private:
   // AutopilotLinkListener

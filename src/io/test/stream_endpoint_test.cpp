@@ -5,7 +5,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/reactor.h"
@@ -118,6 +121,63 @@ TEST(StreamEndpoint, PeerCloseReportsDownAndDiscardsTheQueue) {
   const std::uint8_t byte = 1;
   EXPECT_FALSE(stream.send(&byte, 1));
   EXPECT_EQ(stream.stats().tx_dropped_no_peer, 1u);
+}
+
+TEST(StreamEndpoint, DrainAtStopWritesEverythingASlowReaderTakes) {
+  // a link about to close hands its peer what it still queues, not the OS's
+  // buffer size worth: the reader here starts 50 ms late and reads in small pieces
+  Reactor reactor;
+  SocketPair pair;
+  EndpointConfig cfg;
+  cfg.tx_queue_frames = 64;
+  cfg.tx_queue_bytes = 16000;
+  PairStream stream(reactor, cfg, pair.fds[0]);
+  std::vector<std::uint32_t> accepted;
+  for (std::uint32_t seq = 0; stream.stats().tx_dropped_full == 0; ++seq) {
+    const auto f = make_test_frame(seq, 150);
+    if (stream.send(f.data(), f.size())) accepted.push_back(seq);
+  }
+  ASSERT_GT(stream.tx_queue_depth(), 10u) << "the socket buffer took everything: nothing left to drain";
+  TestFrameReader reader;
+  std::atomic<bool> stop_reading{false};
+  std::thread far_end([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::uint8_t chunk[200];
+    while (!stop_reading.load()) {
+      const ssize_t n = read(pair.fds[1], chunk, sizeof chunk);
+      if (n > 0)
+        reader.feed(chunk, static_cast<std::size_t>(n));
+      else
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  const bool drained = stream.drain_tx(reactor.now_ns() + 5 * kNsPerS);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the reader takes the last bytes
+  stop_reading = true;
+  far_end.join();
+  EXPECT_TRUE(drained);
+  EXPECT_EQ(stream.tx_queue_depth(), 0u);
+  EXPECT_EQ(reader.sequences, accepted);
+  EXPECT_EQ(reader.corrupt, 0);
+  EXPECT_EQ(stream.stats().tx_frames, accepted.size());
+}
+
+TEST(StreamEndpoint, DrainGivesUpAtItsDeadlineWhenNobodyReads) {
+  Reactor reactor;
+  SocketPair pair;
+  PairStream stream(reactor, {}, pair.fds[0]);
+  for (std::uint32_t seq = 0; stream.stats().tx_dropped_full == 0; ++seq) {
+    const auto f = make_test_frame(seq, 200);
+    stream.send(f.data(), f.size());
+  }
+  const std::size_t queued = stream.tx_queue_depth();
+  ASSERT_GT(queued, 0u);
+  const TimeNs t0 = reactor.now_ns();
+  EXPECT_FALSE(stream.drain_tx(t0 + 30 * kNsPerMs));
+  EXPECT_GE(reactor.now_ns() - t0, 30 * kNsPerMs);
+  EXPECT_EQ(stream.tx_queue_depth(), queued)
+      << "a drain that could not write must keep the queue (and the frames whole)";
+  EXPECT_TRUE(stream.connected());
 }
 
 }  // namespace

@@ -89,6 +89,56 @@ TEST(MavlinkEndpoint, DeliversWholeFramesWithTheReceiveTimeAndCountsGarbage) {
   close(fd);
 }
 
+TEST(MavlinkEndpoint, AnImpairedLinkDelaysEachWayAndLosesWhatItIsTold) {
+  // in: 30 ms late, with the release time as the receive time; out: half lost
+  io::Reactor reactor;
+  Seen seen;
+  MavlinkEndpoint ep(reactor, std::make_unique<io::UdpServerEndpoint>(reactor, "t", "127.0.0.1", 0),
+                     [&](const mavlink::Frame& f, TimeNs rx_ns) {
+                       seen.seqs.push_back(f.seq);
+                       seen.rx.push_back(rx_ns);
+                     });
+  ImpairmentConfig in, out;
+  in.latency_ms = 30;
+  out.loss_pct = 50;
+  out.seed = 9;
+  ep.impair(in, out);
+  ASSERT_NE(ep.rx_impaired(), nullptr);
+  ASSERT_NE(ep.tx_impaired(), nullptr);
+  const auto port = static_cast<io::UdpServerEndpoint&>(ep.endpoint()).local_port();
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  const sockaddr_in to = loopback(port);
+  const mavlink::Frame a = heartbeat(1);
+  const TimeNs sent = reactor.now_ns();
+  ASSERT_EQ(sendto(fd, a.data(), a.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to),
+            static_cast<ssize_t>(a.size()));
+  pump(reactor, 3);  // 15 ms at most: read and held, not delivered
+  EXPECT_TRUE(seen.seqs.empty()) << "a frame 30 ms late came early";
+  for (int i = 0; i < 20 && seen.seqs.empty(); ++i) reactor.run_once(10);
+  ASSERT_EQ(seen.seqs, std::vector<std::uint8_t>{1});
+  EXPECT_GE(seen.rx[0] - sent, 30 * kNsPerMs);
+  EXPECT_EQ(ep.rx_impaired()->counters().delivered, 1u);
+
+  // out: 400 frames, about half reach the peer (the endpoint learned it from the frame above)
+  for (int i = 0; i < 400; ++i) EXPECT_TRUE(ep.send(heartbeat(static_cast<std::uint8_t>(i))));
+  pump(reactor);
+  int got = 0;
+  std::uint8_t buf[300];
+  while (true) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 50) <= 0) break;
+    if (recv(fd, buf, sizeof buf, 0) > 0) ++got;
+  }
+  const ImpairmentCounters& k = ep.tx_impaired()->counters();
+  EXPECT_EQ(k.frames, 400u);
+  EXPECT_EQ(static_cast<std::uint64_t>(got), k.delivered);
+  EXPECT_EQ(k.lost + k.delivered, 400u);
+  EXPECT_NEAR(got, 200, 60);  // 6 sigma of a fair coin over 400
+  EXPECT_NE(ep.tx_impaired()->summary("out").find("impaired out (loss 50 %): 400 frames"), std::string::npos)
+      << ep.tx_impaired()->summary("out");
+  close(fd);
+}
+
 TEST(MavlinkEndpoint, ANewConnectionStartsWithAnEmptyParser) {
   io::Reactor reactor;
   Seen seen;

@@ -14,6 +14,16 @@
 namespace hilsim::runtime {
 namespace {
 
+// the message a scenario is refused with ("" when it loads)
+std::string scenario_error(const std::string& text, const std::string& file = "i.yaml") {
+  try {
+    parse_scenario(text, file);
+  } catch (const ConfigError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
+
 FaultSpec parse(const std::string& yaml, bool require_at = true, int motors = 4) {
   return parse_fault(ConfigNode::load_string(yaml, "faults.yaml"), require_at, -1, motors);
 }
@@ -131,22 +141,14 @@ faults:
   EXPECT_EQ(sc.vehicles[0].faults.size(), 1u);
   ASSERT_EQ(sc.vehicles[1].faults.size(), 2u);
   EXPECT_EQ(sc.vehicles[1].faults[0].kind, FaultKind::kGpsLoss);
-  auto error_of_scenario = [](const std::string& text) {
-    try {
-      parse_scenario(text, "f.yaml");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   const std::string two = "vehicles:\n  - {name: a, link: {kind: none}}\n  - {name: b, link: {kind: none}}\n";
-  EXPECT_NE(error_of_scenario(two + "faults:\n  - {at: 1, fault: gps_loss}\n").find("which vehicle"),
+  EXPECT_NE(scenario_error(two + "faults:\n  - {at: 1, fault: gps_loss}\n").find("which vehicle"), std::string::npos);
+  EXPECT_NE(scenario_error(two + "faults:\n  - {vehicle: c, at: 1, fault: gps_loss}\n").find("no vehicle named 'c'"),
             std::string::npos);
-  EXPECT_NE(error_of_scenario(two + "faults:\n  - {vehicle: c, at: 1, fault: gps_loss}\n").find("no vehicle named 'c'"),
-            std::string::npos);
-  EXPECT_NE(error_of_scenario(two + "faults:\n  - {vehicle: a, at: 1, fault: gps_loss}\n  - {vehicle: a, at: 1}\n")
-                .find("f.yaml:6:5: key 'faults[1]': missing required key 'fault'"),
-            std::string::npos)
+  EXPECT_NE(
+      scenario_error(two + "faults:\n  - {vehicle: a, at: 1, fault: gps_loss}\n  - {vehicle: a, at: 1}\n", "f.yaml")
+          .find("f.yaml:6:5: key 'faults[1]': missing required key 'fault'"),
+      std::string::npos)
       << "the error names the file and line";
   const std::string one = "vehicles:\n  - {name: a, link: {kind: none}}\nfaults:\n  - {at: 1, fault: mag_stuck}\n";
   EXPECT_EQ(parse_scenario(one, "f.yaml").vehicles[0].faults.size(), 1u);
@@ -179,21 +181,13 @@ ground_stations:
   EXPECT_EQ(sc.vehicles[0].companion, "udp:127.0.0.1:14540");
   EXPECT_FALSE(sc.vehicles[0].companion_impair.in.any());
   EXPECT_DOUBLE_EQ(sc.vehicles[0].companion_impair.out.loss_pct, 2);
-  auto error_of = [](const std::string& text) {
-    try {
-      parse_scenario(text, "i.yaml");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   const std::string v = "vehicles:\n  - {name: a}\n";
-  EXPECT_NE(error_of(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss: 5}}]\n").find("loss"),
+  EXPECT_NE(scenario_error(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss: 5}}]\n").find("loss"),
             std::string::npos);
-  EXPECT_NE(
-      error_of(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss_pct: 101}}]\n").find("loss_pct"),
-      std::string::npos);
-  EXPECT_NE(error_of(v + "ground_stations: [{impair: {loss_pct: 1}}]\n").find("endpoint"), std::string::npos);
+  EXPECT_NE(scenario_error(v + "ground_stations: [{endpoint: \"udp:127.0.0.1:1\", impair: {loss_pct: 101}}]\n")
+                .find("loss_pct"),
+            std::string::npos);
+  EXPECT_NE(scenario_error(v + "ground_stations: [{impair: {loss_pct: 1}}]\n").find("endpoint"), std::string::npos);
 }
 
 }  // namespace
@@ -201,6 +195,38 @@ ground_stations:
 
 namespace hilsim::runtime {
 namespace {
+
+TEST(Scenario, AnImpairedAutopilotLinkTakesDelaysInLockstepAndLossOnlyWhereNothingWaits) {
+  const std::string ok = R"(
+scenario: {seed: 9}
+vehicles:
+  - {name: a, link: {kind: px4-sitl, impair: {latency_ms: 3, jitter_ms: 1, direction: out}}}
+  - {name: b, link: {kind: px4-hitl, device: /dev/ttyACM0, impair: {loss_pct: 5, latency_ms: 8}}}
+  - {name: c, sync: simulator-driven, link: {kind: px4-sitl-udp, impair: {duplicate_pct: 1}}}
+)";
+  const Scenario sc = parse_scenario(ok, "i.yaml");
+  EXPECT_FALSE(sc.vehicles[0].link.impair.in.any());
+  EXPECT_DOUBLE_EQ(sc.vehicles[0].link.impair.out.latency_ms, 3);
+  EXPECT_DOUBLE_EQ(sc.vehicles[1].link.impair.in.loss_pct, 5);
+  EXPECT_DOUBLE_EQ(sc.vehicles[1].link.impair.out.latency_ms, 8);
+  EXPECT_NE(sc.vehicles[1].link.impair.in.seed, sc.vehicles[1].link.impair.out.seed);
+  EXPECT_NE(sc.vehicles[0].link.impair.out.seed, sc.vehicles[1].link.impair.out.seed) << "one seed per vehicle";
+  EXPECT_DOUBLE_EQ(sc.vehicles[2].link.impair.out.duplicate_pct, 1);
+  // a lost HIL_SENSOR would leave a lockstep PX4 waiting: refused, with the way out
+  const std::string lockstep_loss =
+      scenario_error("vehicles:\n  - {name: a, link: {kind: px4-sitl, impair: {loss_pct: 1}}}\n");
+  EXPECT_NE(lockstep_loss.find("i.yaml:2"), std::string::npos) << lockstep_loss;
+  EXPECT_NE(lockstep_loss.find("lockstep link would stall it"), std::string::npos) << lockstep_loss;
+  EXPECT_NE(
+      scenario_error("vehicles:\n  - {name: a, link: {kind: px4-sitl, impair: {reorder_pct: 1}}}\n").find("stall"),
+      std::string::npos);
+  EXPECT_NE(scenario_error("vehicles:\n  - {name: a, link: {kind: ardupilot-json, impair: {latency_ms: 1}}}\n")
+                .find("act on MAVLink frames"),
+            std::string::npos);
+  EXPECT_NE(
+      scenario_error("vehicles:\n  - {name: a, link: {kind: px4-sitl, impair: {latncy_ms: 1}}}\n").find("latncy_ms"),
+      std::string::npos);
+}
 
 TEST(Scenario, SignedEndpointsNameTheirKeyAndABadKeyIsRefusedAtLoad) {
   const std::string dir = ::testing::TempDir() + "/hilsim_scenario_signing";

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -26,6 +27,7 @@
 #include "mavlink/encoder.h"
 #include "mavlink/messages.h"
 #include "mavlink/parser.h"
+#include "runtime/px4_hil_link.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -357,6 +359,47 @@ TEST(Hitl, ConfiguredRateSetsTheSensorPeriod) {
   EXPECT_EQ(r.exchanges, 200u);
   EXPECT_EQ(board.sensors.load(), 200u);
   EXPECT_EQ(board.period_errors.load(), 0u);
+}
+
+TEST(Hitl, ALossyLateBoardLinkIsImpairedBothWays) {
+  // the board behind a radio-grade link: 20 % of the frames lost each way,
+  // 10 ms late; the simulator-driven vehicle steps on regardless
+  Pty pty;
+  GroundStationSocket gs;
+  FakeBoard board(pty.master, BoardOptions{});
+  RunOptions opts;
+  opts.quiet = true;
+  FrameworkCore core(
+      parse_scenario(hitl_yaml(pty, gs.port, 2.0, ", impair: {loss_pct: 20, latency_ms: 10, seed: 4}"), "hitl.yaml"),
+      opts);
+  const VehicleSession& s = *core.sessions()[0];
+  board.start();
+  core.start();
+  ASSERT_TRUE(wait_for([&] { return s.finished(); }, 30));
+  core.stop();
+  board.drain_then_stop();
+  const auto* link = dynamic_cast<const Px4HilLink*>(s.link());
+  ASSERT_NE(link, nullptr);
+  ASSERT_NE(link->rx_impaired(), nullptr);
+  ASSERT_NE(link->tx_impaired(), nullptr);
+  EXPECT_EQ(s.stats().exchanges, 500u) << "a lossy link must not hold a simulator-driven vehicle";
+  // out: 6 sigma of 500 HIL_SENSOR at 20 % loss is +-54
+  EXPECT_NEAR(static_cast<double>(board.sensors.load()), 400.0, 54.0);
+  const router::ImpairmentCounters& out = link->tx_impaired()->counters();
+  EXPECT_GE(out.frames, 500u);
+  EXPECT_EQ(out.lost + out.delivered + out.overflow + link->tx_impaired()->in_flight(), out.frames);
+  EXPECT_NEAR(static_cast<double>(out.lost) / static_cast<double>(out.frames), 0.2, 0.06);
+  // in: the board's 200 Hz actuators (and heartbeats), a fifth of them lost
+  const router::ImpairmentCounters& in = link->rx_impaired()->counters();
+  EXPECT_GE(in.frames, 300u);
+  EXPECT_NEAR(static_cast<double>(in.lost) / static_cast<double>(in.frames), 0.2, 0.07);
+  EXPECT_LE(s.stats().actuators, in.delivered);
+  EXPECT_GE(s.stats().actuators, in.delivered / 2) << "what the impairment delivered must reach the session";
+  std::printf("board got %llu of 500 HIL_SENSOR; the core stepped %llu actuator messages\n%s",
+              static_cast<unsigned long long>(board.sensors.load()),
+              static_cast<unsigned long long>(s.stats().actuators), link->impairment_summary().c_str());
+  EXPECT_NE(link->impairment_summary().find("impaired in (loss 20 %, latency 10 ms + 0..0 ms)"), std::string::npos)
+      << link->impairment_summary();
 }
 
 TEST(Hitl, UnpluggedBoardLeavesTheMotorsOff) {
