@@ -60,8 +60,12 @@ int cmd_validate(int argc, char** argv) {
     for (const auto& v : sc.vehicles)
       std::printf("  %-12s sysid %3d  model %-8s link %-14s port %5d  pose N %.1f E %.1f\n", v.name.c_str(), v.sysid,
                   v.model.c_str(), hilsim::runtime::to_string(v.link.kind), v.link.port, v.pose.north_m, v.pose.east_m);
-    for (const auto& v : sc.vehicles)
+    for (const auto& v : sc.vehicles) {
       for (const auto& f : v.faults) std::printf("  %-12s fault %s\n", v.name.c_str(), describe(f).c_str());
+      if (v.link.impair.in.any() || v.link.impair.out.any())
+        std::printf("  %-12s autopilot link impaired: in %s; out %s\n", v.name.c_str(),
+                    v.link.impair.in.describe().c_str(), v.link.impair.out.describe().c_str());
+    }
     for (const auto& g : sc.ground_stations)
       if (g.impair.in.any() || g.impair.out.any())
         std::printf("  %s impaired: in %s; out %s\n", g.spec.c_str(), g.impair.in.describe().c_str(),

@@ -13,5 +13,7 @@ vehicles:
     model: x500
     sensors: {imu: {rate_hz: 250}}
     link: {kind: px4-hitl, device: /dev/ttyACM0, baud: 921600, rate_hz: 250}
+    # a lossy, slow cable or radio to the board, each way (docs/protocols/hil-links.md):
+    # link: {kind: px4-hitl, device: /dev/ttyACM0, impair: {loss_pct: 1, latency_ms: 2, jitter_ms: 1}}
 ground_stations:
   - udp:127.0.0.1:14550

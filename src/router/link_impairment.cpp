@@ -18,8 +18,10 @@ std::string ImpairmentConfig::describe() const {
   char part[80];
   auto add = [&](const char* text) { s += (s.empty() ? "" : ", ") + std::string(text); };
   if (loss_pct > 0) std::snprintf(part, sizeof part, "loss %.3g %%", loss_pct), add(part);
-  if (latency_ms > 0 || jitter_ms > 0)
+  if (jitter_ms > 0)
     std::snprintf(part, sizeof part, "latency %.3g ms + 0..%.3g ms", latency_ms, jitter_ms), add(part);
+  else if (latency_ms > 0)
+    std::snprintf(part, sizeof part, "latency %.3g ms", latency_ms), add(part);
   if (duplicate_pct > 0) std::snprintf(part, sizeof part, "duplicates %.3g %%", duplicate_pct), add(part);
   if (reorder_pct > 0) std::snprintf(part, sizeof part, "reordered %.3g %%", reorder_pct), add(part);
   if (rate_kbps > 0) std::snprintf(part, sizeof part, "%.4g kbit/s", rate_kbps), add(part);

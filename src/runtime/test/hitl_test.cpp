@@ -398,7 +398,7 @@ TEST(Hitl, ALossyLateBoardLinkIsImpairedBothWays) {
   std::printf("board got %llu of 500 HIL_SENSOR; the core stepped %llu actuator messages\n%s",
               static_cast<unsigned long long>(board.sensors.load()),
               static_cast<unsigned long long>(s.stats().actuators), link->impairment_summary().c_str());
-  EXPECT_NE(link->impairment_summary().find("impaired in (loss 20 %, latency 10 ms + 0..0 ms)"), std::string::npos)
+  EXPECT_NE(link->impairment_summary().find("impaired in (loss 20 %, latency 10 ms)"), std::string::npos)
       << link->impairment_summary();
 }
 
