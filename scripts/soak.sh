@@ -6,6 +6,7 @@
 # core's memory (RSS) is sampled every 10 s; at the end the core is stopped
 # with SIGTERM and its timing logs compared: L_sim and T_sns over the first
 # and the last 5 minutes of the run (a fifth of it when shorter than 25 min).
+# More than 30 vehicles run on the sharded executor (two threads).
 # Writes out/soak/soak.json and out/soak/soak.png.
 #   scripts/soak.sh [MINUTES] [VEHICLES] [BUILD_DIR]      e.g. scripts/soak.sh 60 15
 set -uo pipefail
@@ -18,8 +19,11 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 secs=$((minutes * 60))
+# a big fleet shares two threads (the sharded executor) instead of a thread per vehicle
+executor=""
+[ "$n" -gt 30 ] && executor=", executor: sharded, shards: 2"
 cat > "$out/scenario.yaml" <<YAML
-scenario: {name: soak, sim_rate_hz: 250, sync: lockstep, speed: 1, seed: 11, duration_s: $((secs + 60))}
+scenario: {name: soak, sim_rate_hz: 250, sync: lockstep, speed: 1, seed: 11, duration_s: $((secs + 60))$executor}
 environment: {wind: {mean_ned_m_s: [2.0, 1.0, 0.0]}}
 vehicles:
   - {name: uav, model: x500, count: $n, formation: {shape: grid, spacing_m: 6}, companion: none,

@@ -333,6 +333,17 @@ void FrameworkCore::start() {
                                                                options_.timing_dir + "/truth_" + s->name() + ".csv");
       });
     }
+    // its own thread, above every normally scheduled process: on a machine full
+    // of autopilots (100 here on 2 cores) the main thread got too little CPU to
+    // format 30,000 rows a second, fell a ring behind and dropped truth rows
+    const bool realtime = options_.realtime.value_or(scenario_.realtime);
+    log_thread_ = std::thread([this, realtime] {
+      configure_current_thread(ThreadRole::kLog, "hilsim-log", realtime);
+      for (int pass = 1; !log_stop_.load(std::memory_order_acquire); ++pass) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (pass % 5 == 0) pump_logs();
+      }
+    });
   }
   gs_->start();
   // periodic shards tick from one epoch, a little ahead so every thread is up by then
@@ -385,9 +396,8 @@ void FrameworkCore::drain_collision_events() {
 
 void FrameworkCore::wait() {
   const bool timed = options_.duration_s.value_or(scenario_.duration_s) > 0;
-  for (int pass = 0; !stop_requested(); ++pass) {
+  while (!stop_requested()) {
     drain_collision_events();
-    if (pass % 10 == 9) pump_logs();  // twice a second
     if (timed) {
       bool all = true;
       for (auto& s : shards_) all = all && s->all_finished();
@@ -407,6 +417,8 @@ void FrameworkCore::stop() {
   drain_collision_events();
   gs_->request_stop();
   gs_->join();
+  log_stop_.store(true, std::memory_order_release);
+  if (log_thread_.joinable()) log_thread_.join();  // the rest is written below, on this thread
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
   run_cpu_s_ = process_cpu_s() - cpu_at_start_s_;
   if (!options_.timing_dir.empty()) {

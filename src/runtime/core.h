@@ -76,7 +76,7 @@ class FrameworkCore {
   // SE-thread cycles so far (0 without a world)
   std::uint64_t se_cycles() const { return se_cycles_.load(); }
   // stream the timing and truth rows finished since the last call to their files
-  // (wait() does this twice a second; one thread at a time)
+  // (the log thread does this four times a second; one thread at a time)
   void pump_logs();
 
  private:
@@ -106,6 +106,8 @@ class FrameworkCore {
   double wall_s_ = 0;
   int log_errors_ = 0;  // timing-log files that could not be written
   std::vector<LogStreams> log_streams_;  // per session (empty without --timing-log)
+  std::thread log_thread_;  // streams them (pump_logs) until log_stop_
+  std::atomic<bool> log_stop_{false};
   double build_s_ = 0;  // the constructor: vehicles built, links bound (start-up time)
   double cpu_at_start_s_ = 0, run_cpu_s_ = 0;  // the process's CPU, from start() to stop()
 };

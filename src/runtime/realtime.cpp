@@ -37,6 +37,8 @@ int priority_of(ThreadRole role) {
       return 60;
     case ThreadRole::kGroundStation:
       return 50;
+    case ThreadRole::kLog:
+      return 10;
   }
   return 1;
 }

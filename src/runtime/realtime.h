@@ -5,7 +5,9 @@
 // thread keeps the normal scheduler and one clear warning is printed per
 // process — never an error.
 //
-// Priorities (paper §4.1): sim > inflow > SE > GS.
+// Priorities (paper §4.1): sim > inflow > SE > GS; the log writer below them
+// all, yet above the normal scheduler (a fleet's autopilot processes must not
+// starve it: its rows wait in rings that only hold minutes).
 //
 // Thread safety: call from the thread being configured; the warning is once per process.
 
@@ -13,7 +15,7 @@
 
 namespace hilsim::runtime {
 
-enum class ThreadRole { kSim, kInflow, kSyntheticEnvironment, kGroundStation };
+enum class ThreadRole { kSim, kInflow, kSyntheticEnvironment, kGroundStation, kLog };
 
 struct RealtimeResult {
   bool fifo = false;  // SCHED_FIFO in effect

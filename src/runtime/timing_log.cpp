@@ -1,21 +1,60 @@
 #include "runtime/timing_log.h"
 
+#include <charconv>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
 namespace hilsim::runtime {
+namespace {
+
+// a CSV line built with to_chars and written with one fwrite: a fleet's logs
+// are tens of thousands of rows a second, and printf's format parsing was most
+// of their cost; the digits are the same as printf's (%llu, %lld, %.Nf)
+class CsvLine {
+ public:
+  template <class T>
+  CsvLine& integer(T v) {
+    sep();
+    at_ = std::to_chars(at_, end_, v).ptr;
+    return *this;
+  }
+  CsvLine& fixed(double v, int digits) {
+    sep();
+    at_ = std::to_chars(at_, end_, v, std::chars_format::fixed, digits).ptr;
+    return *this;
+  }
+  void write(std::FILE* f) {
+    *at_++ = '\n';
+    std::fwrite(buf_, 1, static_cast<std::size_t>(at_ - buf_), f);
+  }
+
+ private:
+  void sep() {
+    if (at_ != buf_) *at_++ = ',';
+  }
+  char buf_[512];
+  char* at_ = buf_;
+  char* end_ = buf_ + sizeof buf_ - 2;  // room for the separator and the newline
+};
+
+}  // namespace
 
 const char* TimingLog::csv_header() {
   return "k,sim_time_us,t_act_rx_ns,t_step_start_ns,t_step_end_ns,t_sns_tx_ns,world_ns\n";
 }
 
 void TimingLog::write_row(std::FILE* f, const TimingRecord& r) {
-  std::fprintf(f, "%llu,%llu,%lld,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(r.k),
-               static_cast<unsigned long long>(r.sim_time_us), static_cast<long long>(r.t_act_rx_ns),
-               static_cast<long long>(r.t_step_start_ns), static_cast<long long>(r.t_step_end_ns),
-               static_cast<long long>(r.t_sns_tx_ns), static_cast<long long>(r.world_ns));
+  CsvLine()
+      .integer(r.k)
+      .integer(r.sim_time_us)
+      .integer(r.t_act_rx_ns)
+      .integer(r.t_step_start_ns)
+      .integer(r.t_step_end_ns)
+      .integer(r.t_sns_tx_ns)
+      .integer(r.world_ns)
+      .write(f);
 }
 
 void TimingLog::write_csv(const std::string& path) const {
@@ -41,10 +80,12 @@ const char* TruthTrack::csv_header() {
 }
 
 void TruthTrack::write_row(std::FILE* f, const TruthSample& r) {
-  std::fprintf(f, "%llu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%d\n",
-               static_cast<unsigned long long>(r.sim_time_us), r.p_ned_m[0], r.p_ned_m[1], r.p_ned_m[2], r.v_ned_m_s[0],
-               r.v_ned_m_s[1], r.v_ned_m_s[2], r.q_ned_body[0], r.q_ned_body[1], r.q_ned_body[2], r.q_ned_body[3],
-               r.on_ground ? 1 : 0);
+  CsvLine line;
+  line.integer(r.sim_time_us);
+  for (float x : r.p_ned_m) line.fixed(x, 4);
+  for (float v : r.v_ned_m_s) line.fixed(v, 4);
+  for (float q : r.q_ned_body) line.fixed(q, 6);
+  line.integer(r.on_ground ? 1 : 0).write(f);
 }
 
 void TruthTrack::write_csv(const std::string& path) const {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -62,6 +63,53 @@ TEST(TruthTrack, SamplesAtItsIntervalAndWritesCsv) {
   EXPECT_EQ(last.substr(0, 23), "100000,0.0000,0.0000,-2");
   EXPECT_FALSE(TruthTrack().enabled());
   EXPECT_FALSE(TruthTrack().due(0));
+}
+
+TEST(TruthTrack, RowsHavePrintfsDigits) {
+  // rows are formatted without printf (a fleet writes tens of thousands a
+  // second); the file must read as printf's %.4f / %.6f / %lld would write it
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> pos(-5000.0f, 5000.0f), unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<std::int64_t> ns(-4'000'000'000'000'000'000, 4'000'000'000'000'000'000);
+  const std::string path = ::testing::TempDir() + "/digits.csv";
+  std::string expected;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  char line[512];
+  for (int i = 0; i < 2000; ++i) {
+    TruthSample t;
+    t.sim_time_us = static_cast<std::uint64_t>(i) * 20000u;
+    for (float& x : t.p_ned_m) x = i == 0 ? -0.00001f : pos(rng);
+    for (float& v : t.v_ned_m_s) v = unit(rng) * 30.0f;
+    for (float& q : t.q_ned_body) q = unit(rng);
+    t.on_ground = i % 3 == 0;
+    TruthTrack::write_row(f, t);
+    std::snprintf(line, sizeof line, "%llu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%d\n",
+                  static_cast<unsigned long long>(t.sim_time_us), t.p_ned_m[0], t.p_ned_m[1], t.p_ned_m[2],
+                  t.v_ned_m_s[0], t.v_ned_m_s[1], t.v_ned_m_s[2], t.q_ned_body[0], t.q_ned_body[1], t.q_ned_body[2],
+                  t.q_ned_body[3], t.on_ground ? 1 : 0);
+    expected += line;
+    TimingRecord r;
+    r.k = static_cast<std::uint64_t>(i) * 7919u;
+    r.sim_time_us = t.sim_time_us;
+    r.t_act_rx_ns = ns(rng);
+    r.t_step_start_ns = i;
+    r.t_step_end_ns = -i;
+    r.t_sns_tx_ns = ns(rng);
+    r.world_ns = 0;
+    TimingLog::write_row(f, r);
+    std::snprintf(line, sizeof line, "%llu,%llu,%lld,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(r.k),
+                  static_cast<unsigned long long>(r.sim_time_us), static_cast<long long>(r.t_act_rx_ns),
+                  static_cast<long long>(r.t_step_start_ns), static_cast<long long>(r.t_step_end_ns),
+                  static_cast<long long>(r.t_sns_tx_ns), static_cast<long long>(r.world_ns));
+    expected += line;
+  }
+  std::fclose(f);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), expected);
+  EXPECT_NE(expected.find(",-0.0000,"), std::string::npos) << "a tiny negative keeps its sign, as printf writes it";
 }
 
 }  // namespace
