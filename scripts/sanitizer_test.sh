@@ -4,10 +4,34 @@
 # failures, not warnings). Run by scripts/test.sh in CI after the main suite;
 # by hand: scripts/sanitizer_test.sh [tsan|asan] (both when not given).
 # Builds only the test binaries it runs, in build-tsan/ and build-asan/.
+#   scripts/sanitizer_test.sh whole   (not CI: about 45 minutes on 2 cores)
+# builds everything with each and runs the whole ctest suite under ASan +
+# UBSan and every unit/integration test binary under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
 jobs=$(nproc)
+
+if [ "$which" = whole ]; then
+  cmake --preset asan >/dev/null
+  cmake --build build-asan -j "$jobs"
+  # leaks are left to the CI run above (Mesa, GStreamer and MuJoCo keep caches to exit)
+  (cd build-asan && ASAN_OPTIONS="detect_leaks=0 abort_on_error=1" \
+    UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1" ctest -j "$jobs" --timeout 600 --output-on-failure -E "format|install")
+  cmake --preset tsan >/dev/null
+  cmake --build build-tsan -j "$jobs"
+  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp"
+  for t in common math geo mavlink io router sim camera_client world render autopilot companion runtime web; do
+    # Mesa's LLVM JIT (software GL) holds more locks at once than TSan's deadlock detector can track
+    opts=$TSAN_OPTIONS
+    [ "$t" = render ] && opts="$TSAN_OPTIONS detect_deadlocks=0"
+    echo "sanitizer_test: tsan $t"
+    TSAN_OPTIONS=$opts GTEST_FILTER='-Cameras.AGroundStationDecodesTheRtpH264Video:Cameras.AGroundStationDiscoversTheCameraAndItsStreamThroughTheRouter' \
+      "build-tsan/src/$t/${t}_test" --gtest_brief=1
+  done
+  echo "sanitizer_test: whole suite OK"
+  exit 0
+fi
 
 run() {  # run BUILD_DIR BINARY...
   local dir=$1
