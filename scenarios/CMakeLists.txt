@@ -108,7 +108,16 @@ endif()
 if(HILSIM_BUILD_TESTS AND TARGET hilsim)
   add_test(NAME ardupilot.copter_guided_takeoff_hold
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_sitl_test.sh ${PROJECT_BINARY_DIR} 4)
-  set_tests_properties(ardupilot.copter_guided_takeoff_hold PROPERTIES
+  # `hilsim run --ardupilot` launches ArduCopter; a mission through the mission protocol
+  # (takeoff, 12 m square, land) on the shipped scenario, and on a fleet of three
+  add_test(NAME ardupilot.copter_mission_launched_by_hilsim
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_mission_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR}/scenarios/iris_ardupilot_json.yaml 1 4)
+  add_test(NAME ardupilot.fleet_of_three_launched_by_hilsim
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_mission_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR}/scenarios/iris_ardupilot_fleet3.yaml 3 2)
+  set_tests_properties(ardupilot.copter_guided_takeoff_hold ardupilot.copter_mission_launched_by_hilsim
+                       ardupilot.fleet_of_three_launched_by_hilsim PROPERTIES
     LABELS ardupilot TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp9002)
 endif()
 

@@ -1,23 +1,14 @@
 #include "runtime/px4_launcher.h"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cctype>
-#include <chrono>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
-#include <thread>
 
 #include "common/config.h"
 #include "common/data_dirs.h"
-
-extern char** environ;
+#include "runtime/child_process.h"
 
 namespace hilsim::runtime {
 
@@ -80,89 +71,28 @@ void Px4Launcher::start() {
     std::error_code ec;
     fs::remove(etc, ec);
     fs::create_directory_symlink(build / "etc", etc);
-    std::vector<std::pair<std::string, std::string>> env;
-    env.emplace_back("PX4_SYS_AUTOSTART", options_.autostart);
-    env.emplace_back("PX4_SIM_MODEL", options_.sim_model);
+    ChildSpec c;
+    c.env.emplace_back("PX4_SYS_AUTOSTART", options_.autostart);
+    c.env.emplace_back("PX4_SIM_MODEL", options_.sim_model);
     if (!p.env_file.empty())
-      for (auto& kv : read_px4_env_file(p.env_file)) env.push_back(kv);
-    const std::string exe = (build / "bin" / "px4").string();
-    const std::string etc_arg = (build / "etc").string();
-    const std::string instance = std::to_string(p.instance);
-    // everything the child needs is built here: after fork() in this
-    // multi-threaded process the child may only make async-signal-safe calls
-    std::vector<std::string> env_strings;
-    for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
-      const std::string entry = *e;
-      const std::string key = entry.substr(0, entry.find('='));
-      bool overridden = false;
-      for (const auto& kv : env) overridden = overridden || kv.first == key;
-      if (!overridden) env_strings.push_back(entry);
-    }
-    for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
-    std::vector<char*> envp;
-    for (std::string& e : env_strings) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    std::string arg0 = exe, arg_d = "-d", arg_i = "-i", arg_n = instance, arg_etc = etc_arg;
-    char* argv[] = {arg0.data(), arg_d.data(), arg_i.data(), arg_n.data(), arg_etc.data(), nullptr};
-    const std::string work_dir = p.work_dir;
-    const int log_fd = ::open(p.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (log_fd < 0) throw std::runtime_error(p.log_path + ": " + std::strerror(errno));
-    const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-    const pid_t pid = fork();
-    if (pid < 0) {
-      ::close(log_fd);
-      if (null_fd >= 0) ::close(null_fd);
-      throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-    }
-    if (pid == 0) {
-      // the child: its own process group (PX4 runs its start script in a shell)
-      setpgid(0, 0);
-      sigset_t none;
-      sigemptyset(&none);
-      sigprocmask(SIG_SETMASK, &none, nullptr);
-      dup2(log_fd, STDOUT_FILENO);
-      dup2(log_fd, STDERR_FILENO);
-      if (null_fd >= 0) dup2(null_fd, STDIN_FILENO);
-      if (chdir(work_dir.c_str()) != 0) _exit(126);
-      execve(argv[0], argv, envp.data());
-      _exit(127);
-    }
-    if (null_fd >= 0) ::close(null_fd);
-    ::close(log_fd);
-    setpgid(pid, pid);
-    p.pid = pid;
-    p.pgid = pid;
+      for (auto& kv : read_px4_env_file(p.env_file)) c.env.push_back(kv);
+    c.argv = {(build / "bin" / "px4").string(), "-d", "-i", std::to_string(p.instance), (build / "etc").string()};
+    c.work_dir = p.work_dir;
+    c.log_path = p.log_path;
+    p.pid = spawn_child(c);
   }
 }
 
 int Px4Launcher::exited() {
   int n = 0;
-  for (Px4Instance& p : instances_) {
-    if (p.pid <= 0) {
-      ++n;
-      continue;
-    }
-    int status = 0;
-    if (waitpid(p.pid, &status, WNOHANG) == p.pid) {
-      p.pid = -1;
-      ++n;
-    }
-  }
+  for (Px4Instance& p : instances_) n += child_exited(p.pid) ? 1 : 0;
   return n;
 }
 
 void Px4Launcher::stop() {
-  for (const Px4Instance& p : instances_)
-    if (p.pgid > 0) kill(-p.pgid, SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  while (exited() < static_cast<int>(instances_.size()) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  for (Px4Instance& p : instances_) {
-    if (p.pgid > 0) kill(-p.pgid, SIGKILL);  // whatever of the group is left
-    if (p.pid > 0) waitpid(p.pid, nullptr, 0);
-    p.pid = p.pgid = -1;
-  }
+  std::vector<pid_t*> pids;
+  for (Px4Instance& p : instances_) pids.push_back(&p.pid);
+  stop_children(pids, SIGTERM, 3000);
 }
 
 }  // namespace hilsim::runtime

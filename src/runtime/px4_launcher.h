@@ -36,8 +36,7 @@ struct Px4Instance {
   std::string vehicle;
   int instance = 0;
   std::string work_dir, log_path, env_file;  // env_file empty: none for this model
-  pid_t pid = -1;  // the px4 process while it runs
-  pid_t pgid = -1;  // its process group (the start script's shell and helpers too)
+  pid_t pid = -1;  // the px4 process while it runs; also its process group (the start script's shell and helpers)
 };
 
 class Px4Launcher {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "io/io_error.h"
+#include "runtime/ardupilot_launcher.h"
 #include "runtime/px4_launcher.h"
 
 namespace hilsim::runtime {
@@ -59,6 +60,10 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       c.px4_build = value();
     else if (a == "--px4-out")
       c.px4_out = value();
+    else if (a == "--ardupilot")
+      c.ardupilot_dir = value();
+    else if (a == "--ardupilot-out")
+      c.ardupilot_out = value();
     else if (a == "--web")
       c.web = value();
     else if (a == "--web-readonly")
@@ -85,13 +90,18 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
         "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
+        "                  [--ardupilot ARDUPILOT_DIR [--ardupilot-out DIR]]\n"
         "                  [--web [ADDR:]PORT [--web-readonly] [--web-token TOKEN]]\n"
         "  --web PORT  serve the live 3D view and control API (loopback unless ADDR is given; docs/web.md)\n"
         "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: "
         "PX4-Autopilot/build/px4_sitl_default),\n"
         "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's "
         "share/hilsim/scenarios/px4/MODEL.env;\n"
-        "              logs in DIR/<vehicle>/px4.log under --px4-out (default out/px4); stopped with the run");
+        "              logs in DIR/<vehicle>/px4.log under --px4-out (default out/px4); stopped with the run\n"
+        "  --ardupilot DIR  start one unmodified ArduPilot SITL per ardupilot-json vehicle (DIR: an ArduPilot\n"
+        "              checkout with build/sitl/bin/arducopter) with -I N, its SITL defaults, the preset's\n"
+        "              share/hilsim/scenarios/ardupilot/MODEL.parm and SYSID_THISMAV; MAVLink on TCP 5760+10N;\n"
+        "              working directories under --ardupilot-out (default out/ardupilot); killed with the run");
     return 0;
   }
   RunCommand cmd;
@@ -126,6 +136,14 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       po.out_dir = cmd.px4_out;
       px4 = std::make_unique<Px4Launcher>(sc, po);
     }
+    std::unique_ptr<ArduPilotLauncher> ardupilot;
+    if (!cmd.ardupilot_dir.empty()) {
+      ArduPilotLaunchOptions ao;
+      ao.dir = cmd.ardupilot_dir;
+      ao.out_dir = cmd.ardupilot_out;
+      if (cmd.options.speed) ao.speed = *cmd.options.speed;
+      ardupilot = std::make_unique<ArduPilotLauncher>(sc, ao);
+    }
     std::thread watcher([&] {
       int sig = 0;
       sigwait(&set, &sig);
@@ -140,6 +158,13 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
                      static_cast<int>(p.pid), p.env_file.empty() ? "" : (", parameters " + p.env_file).c_str(),
                      p.log_path.c_str());
     }
+    if (ardupilot) {
+      ardupilot->start();
+      for (const ArduPilotInstance& a : ardupilot->instances())
+        std::fprintf(stderr, "hilsim: ArduPilot -I %d for '%s' (pid %d, sysid %d, MAVLink tcp:127.0.0.1:%d), log %s\n",
+                     a.instance, a.vehicle.c_str(), static_cast<int>(a.pid), a.sysid, a.mavlink_tcp_port,
+                     a.log_path.c_str());
+    }
     std::function<void()> stop_hooks;
     if (hooks.started) {
       try {
@@ -147,6 +172,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       } catch (...) {
         core.request_stop();
         if (px4) px4->stop();
+        if (ardupilot) ardupilot->stop();
         core.stop();
         pthread_kill(watcher.native_handle(), SIGTERM);
         watcher.join();
@@ -156,6 +182,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
     core.wait();
     if (stop_hooks) stop_hooks();
     if (px4) px4->stop();
+    if (ardupilot) ardupilot->stop();
     core.stop();
     pthread_kill(watcher.native_handle(), SIGTERM);  // release the watcher if no signal came
     watcher.join();

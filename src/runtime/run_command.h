@@ -14,6 +14,9 @@
 //   --px4 BUILD_DIR    start one unmodified PX4 SITL per px4-sitl vehicle (px4_launcher.h),
 //                      working directories and logs under --px4-out (default out/px4)
 //   --px4-out DIR
+//   --ardupilot DIR    start one unmodified ArduPilot SITL per ardupilot-json vehicle
+//                      (ardupilot_launcher.h), under --ardupilot-out (default out/ardupilot)
+//   --ardupilot-out DIR
 //   --web [ADDR:]PORT  serve the live view (src/web, added by the hilsim program through RunHooks)
 //   --web-readonly     the view's control API refuses commands
 //   --web-token T      control needs T (beyond loopback a random one is made anyway)
@@ -32,6 +35,8 @@ struct RunCommand {
   double stats_interval_s = 0;
   std::string px4_build;  // --px4: launch PX4 SITL instances
   std::string px4_out = "out/px4";  // --px4-out
+  std::string ardupilot_dir;  // --ardupilot: launch ArduPilot SITL instances
+  std::string ardupilot_out = "out/ardupilot";  // --ardupilot-out
   std::string web;  // --web ADDR:PORT (empty: no view)
   bool web_readonly = false;
   std::string web_token;

@@ -307,8 +307,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         vc.link.port = 0;  // the OS picks one per vehicle
       else if (vc.link.port == 0)
         vc.link.port = default_link_port(vc.link.kind, vc.instance);
-      else if (count > 1)
-        vc.link.port += k;  // explicit base port: one per member
+      else if (count > 1)  // explicit base port: one per member, spaced as the kind's instances are
+        vc.link.port += (vc.link.kind == LinkKind::kArduPilotJson ? 10 : 1) * k;
       vc.sensors = v["sensors"];
       vc.world_sensors = v["world_sensors"];
       vc.cameras = render::read_cameras(v["cameras"], sc.sim_rate_hz);

@@ -8,7 +8,13 @@
 //
 //   node mission_gcs.js [--port 14550] [--vehicles 1,2,3] [--side 20] [--alt 10]
 //                       [--timeout 120] [--land rtl|land] [--reply last|first|all]
-//                       [--plan FILE.plan]
+//                       [--plan FILE.plan] [--tcp 5760,5770,...] [--tol 1.0]
+// --tcp: ArduPilot SITL instead: connect to each vehicle's MAVLink TCP port
+// (SERIAL0, 5760 + 10 N; the n-th port is the n-th of --vehicles) and fly it
+// as MAVProxy or QGroundControl would fly ArduCopter: item 0 of the upload is
+// the home slot ArduPilot keeps for itself, GUIDED before arming (ArduCopter
+// does not arm in AUTO without a throttle stick), MISSION_START switches to
+// AUTO; done when it has disarmed after its last item.
 // --plan: upload a QGroundControl plan file (its mission's SimpleItems, in
 // order, as QGroundControl would) instead of the built-in square; a
 // comma-separated list gives each vehicle of --vehicles its own, in order.
@@ -17,6 +23,7 @@
 // scripts); all: every address it has heard (QGroundControl).
 // Exit code 0 when every vehicle completed its mission.
 const dgram = require('dgram');
+const net = require('net');
 const { PassThrough } = require('stream');
 const { loadMavlink, options } = require('./gcs_common');
 const mavlink = loadMavlink();
@@ -29,6 +36,9 @@ const side = Number(opt('side', 20));
 const alt = Number(opt('alt', 10));
 const timeoutS = Number(opt('timeout', 120));
 const landMode = opt('land', 'rtl');
+// how close the track must pass each waypoint (m); ArduCopter turns inside
+// WPNAV_RADIUS (2 m by default) of a waypoint, PX4 flies through it
+const tolM = Number(opt('tol', 1.0));
 const planFiles = opt('plan', '') ? opt('plan', '').split(',') : [];
 if (planFiles.length > 1 && planFiles.length !== vehicles.length) {
   console.error(`mission_gcs: --plan: ${planFiles.length} plans for ${vehicles.length} vehicles`);
@@ -54,6 +64,12 @@ function planOf(id) {
   return plans.length === 1 ? plans[0] : plans[vehicles.indexOf(id)];
 }
 
+const tcpPorts = opt('tcp', '') ? opt('tcp', '').split(',').map(Number) : [];
+const ardupilot = tcpPorts.length > 0;
+if (ardupilot && tcpPorts.length !== vehicles.length) {
+  console.error(`mission_gcs: --tcp: ${tcpPorts.length} ports for ${vehicles.length} vehicles`);
+  process.exit(2);
+}
 const replyTo = opt('reply', 'last');
 if (!['last', 'first', 'all'].includes(replyTo)) {
   console.error(`mission_gcs: --reply must be last, first or all, not '${replyTo}'`);
@@ -66,6 +82,11 @@ const protocol = new mavlink.MavLinkProtocolV2(255, 190);
 let seq = 0;
 function send(msg) {
   const bytes = protocol.serialize(msg, seq++ & 255);
+  if (ardupilot) {
+    const v = state[msg.targetSystem];
+    if (v && v.conn) v.conn.write(bytes);
+    return;
+  }
   if (replyTo === 'all') {
     for (const p of peers.values()) sock.send(bytes, p.port, p.address);
     return;
@@ -125,6 +146,7 @@ function buildMission(v) {
     m.x = Math.round(lat * 1e7); m.y = Math.round(lon * 1e7); m.z = z; m.missionType = 0;
     items.push(m);
   };
+  if (ardupilot) item(common.MavCmd.NAV_WAYPOINT, h.lat, h.lon, 0);  // the home slot: ArduPilot overwrites it
   item(common.MavCmd.NAV_TAKEOFF, h.lat, h.lon, alt);
   for (const [n, e] of pts) {
     const p = offset(h, n, e);
@@ -134,6 +156,9 @@ function buildMission(v) {
   else item(common.MavCmd.NAV_RETURN_TO_LAUNCH, 0, 0, 0);
   return items;
 }
+
+// a waypoint to be flown through (not ArduPilot's home slot, item 0)
+function isWaypoint(it, k) { return it.command === common.MavCmd.NAV_WAYPOINT && !(ardupilot && k === 0); }
 
 function command(v, cmd, p1 = 0, p2 = 0) {
   const c = new common.CommandLong();
@@ -155,7 +180,12 @@ function step(v) {
       send(c);
       break;
     }
-    case 'arm': v.lastSend = now; command(v, common.MavCmd.COMPONENT_ARM_DISARM, 1); break;
+    case 'arm':
+      v.lastSend = now;
+      // ArduCopter: GUIDED first (custom mode 4); arming is refused until its EKF has the GPS, so retried
+      if (ardupilot && v.mode !== 4) command(v, common.MavCmd.DO_SET_MODE, 1, 4);
+      else command(v, common.MavCmd.COMPONENT_ARM_DISARM, 1);
+      break;
     case 'start': v.lastSend = now; command(v, common.MavCmd.MISSION_START, 0, v.items.length - 1); break;
     default: break;
   }
@@ -170,13 +200,20 @@ function onPacket(packet) {
   switch (packet.header.msgid) {
     case minimal.Heartbeat.MSG_ID:
       v.armed = (m.baseMode & 128) !== 0;
+      v.mode = m.customMode;
       if (!v.askedRate) {
-        // as QGroundControl does: ask for the position stream at 20 Hz
+        // as QGroundControl does: ask for the position stream at 20 Hz (ArduPilot
+        // streams nothing else unasked on a fresh serial port)
         command(v, common.MavCmd.SET_MESSAGE_INTERVAL, common.GlobalPositionInt.MSG_ID, 50000);
+        if (ardupilot) {
+          command(v, common.MavCmd.SET_MESSAGE_INTERVAL, common.MissionCurrent.MSG_ID, 500000);
+          command(v, common.MavCmd.SET_MESSAGE_INTERVAL, common.ExtendedSysState.MSG_ID, 500000);
+        }
         v.askedRate = true;
       }
       if (v.phase === 'wait-heartbeat' && v.home) { v.items = buildMission(v); v.phase = 'upload'; }
-      if (v.phase === 'flying' && !v.armed && v.landed === 1) {
+      // ArduCopter disarms itself once its LAND has touched down
+      if (v.phase === 'flying' && !v.armed && (v.landed === 1 || (ardupilot && v.current >= v.items.length - 1))) {
         v.done = true; v.phase = 'done'; v.tEnd = Date.now();
       }
       break;
@@ -185,11 +222,12 @@ function onPacket(packet) {
       // closest approach of the reported track to each waypoint
       if (v.phase === 'flying')
         v.items.forEach((it, k) => {
-          if (it.command !== common.MavCmd.NAV_WAYPOINT) return;
+          if (!isWaypoint(it, k)) return;
           const d = Math.hypot(distanceM({ lat: it.x / 1e7, lon: it.y / 1e7 }, v.pos), v.pos.rel - it.z);
           v.closest[k] = Math.min(v.closest[k] === undefined ? Infinity : v.closest[k], d);
         });
-      if (!v.home && v.phase === 'wait-heartbeat') v.home = { lat: v.pos.lat, lon: v.pos.lon };
+      // (ArduPilot reports 0, 0 until its EKF has an origin)
+      if (!v.home && v.phase === 'wait-heartbeat' && (m.lat !== 0 || m.lon !== 0)) v.home = { lat: v.pos.lat, lon: v.pos.lon };
       break;
     case common.MissionRequestInt.MSG_ID:
     case common.MissionRequest.MSG_ID:
@@ -212,15 +250,16 @@ function onPacket(packet) {
         v.reached.push(m.seq);
         v.passed = v.passed.filter((k) => k !== m.seq);  // the report came after all
         const it = v.items[m.seq];
-        if (it && it.command === common.MavCmd.NAV_WAYPOINT && v.pos)
+        if (it && isWaypoint(it, m.seq) && v.pos)
           v.reachErrors.push(distanceM({ lat: it.x / 1e7, lon: it.y / 1e7 }, v.pos));
       }
       break;
     case common.MissionCurrent.MSG_ID:
       // on a lossy link a MISSION_ITEM_REACHED can be lost (it is sent once): the
       // current item moving past an item says it was done too
+      if (v.phase === 'flying') v.current = Math.max(v.current || 0, m.seq);
       if (v.phase === 'flying' || v.phase === 'done')
-        for (let k = 0; k < Math.min(m.seq, v.items.length); ++k)
+        for (let k = ardupilot ? 1 : 0; k < Math.min(m.seq, v.items.length); ++k)
           if (!v.reached.includes(k) && !v.passed.includes(k)) v.passed.push(k);
       break;
     case common.ExtendedSysState.MSG_ID:
@@ -232,6 +271,14 @@ function onPacket(packet) {
     default: break;
   }
 }
+
+function connectTcp(v, port) {
+  const conn = net.connect(port, '127.0.0.1');
+  conn.on('connect', () => { v.conn = conn; process.stderr.write(`mission_gcs: connected to tcp 127.0.0.1:${port} (vehicle ${v.id})\n`); });
+  conn.pipe(new mavlink.MavLinkPacketSplitter()).pipe(new mavlink.MavLinkPacketParser()).on('data', onPacket);
+  conn.on('error', () => { v.conn = null; setTimeout(() => connectTcp(v, port), 1000); });  // ArduPilot still starting
+}
+if (ardupilot) vehicles.forEach((id, i) => connectTcp(state[id], tcpPorts[i]));
 
 const input = new PassThrough();
 input.pipe(new mavlink.MavLinkPacketSplitter()).pipe(new mavlink.MavLinkPacketParser()).on('data', onPacket);
@@ -245,7 +292,7 @@ sock.on('message', (msg, rinfo) => {
   input.write(msg);
 });
 sock.on('error', (e) => { process.stderr.write(`mission_gcs: ${e.message}\n`); process.exit(2); });
-sock.bind(port, '127.0.0.1', () => process.stderr.write(`mission_gcs: listening on udp 127.0.0.1:${port} for vehicles ${vehicles.join(',')}\n`));
+if (!ardupilot) sock.bind(port, '127.0.0.1', () => process.stderr.write(`mission_gcs: listening on udp 127.0.0.1:${port} for vehicles ${vehicles.join(',')}\n`));
 
 const ticker = setInterval(() => {
   for (const id of vehicles) step(state[id]);
@@ -259,10 +306,10 @@ function finish(code) {
   for (const id of vehicles) {
     const v = state[id];
     const homeErr = v.home && v.pos ? distanceM(v.home, v.pos) : null;
-    const wps = v.items.map((it, k) => [it, k]).filter(([it]) => it.command === common.MavCmd.NAV_WAYPOINT);
+    const wps = v.items.map((it, k) => [it, k]).filter(([it, k]) => isWaypoint(it, k));
     const allDone = wps.every(([, k]) => v.reached.includes(k) || v.passed.includes(k));
     const good = v.done && wps.length > 0 && allDone && Object.values(v.closest).length === wps.length &&
-      Object.values(v.closest).every((e) => e <= 1.0);
+      Object.values(v.closest).every((e) => e <= tolM);
     ok = ok && good;
     process.stdout.write(JSON.stringify({
       sysid: id, result: good ? 'ok' : `failed in phase ${v.phase}`, items: v.items.length,
@@ -274,6 +321,7 @@ function finish(code) {
       wall_s: Number((((v.tEnd || Date.now()) - v.t0) / 1000).toFixed(2)), statustext: v.statustext.slice(-3),
     }) + '\n');
   }
-  sock.close();
+  if (!ardupilot) sock.close();
+  for (const id of vehicles) if (state[id].conn) state[id].conn.destroy();
   process.exit(code === 0 && ok ? 0 : 1);
 }

@@ -1,0 +1,69 @@
+#pragma once
+// ArduPilotLauncher: `hilsim run SCENARIO --ardupilot ARDUPILOT_DIR` — one
+// unmodified ArduPilot SITL process per vehicle with an ardupilot-json link,
+// started as ArduPilot's sim_vehicle.py starts one with `-f JSON`:
+//   working directory  OUT/<vehicle>/ (eeprom.bin, logs/, terrain)
+//   command            DIR/build/sitl/bin/arducopter (ardurover for a rover
+//                      preset) --model JSON:HOST -I N --speedup S
+//                      --home LAT,LON,ALT,YAW --defaults FILES
+//   defaults           DIR/Tools/autotest/default_params/copter.parm (rover.parm),
+//                      then share/hilsim/scenarios/ardupilot/<model>.parm when
+//                      there is one (iris.parm: the X frame), then
+//                      OUT/<vehicle>/hilsim.parm, written here: SYSID_THISMAV =
+//                      the vehicle's system id, so a fleet's vehicles differ
+//   home               the scenario's origin: hilsim reports positions NED
+//                      from it, and ArduPilot places them relative to --home
+//   speedup            the scenario's speed cap (1 when uncapped: ArduPilot
+//                      paces itself on this link)
+//   output             OUT/<vehicle>/arducopter.log
+// Instance N sends its servo packets to UDP 9002 + 10 N and serves its
+// MAVLink on TCP 5760 + 10 N (SERIAL0), so each vehicle's link port must be
+// 9002 + 10 × its instance (the default). ArduPilot SITL ignores SIGTERM;
+// stop() kills each process group.
+//
+// Thread safety: one owner thread.
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include "runtime/scenario.h"
+
+namespace hilsim::runtime {
+
+struct ArduPilotLaunchOptions {
+  std::string dir;  // an ArduPilot checkout with build/sitl/bin/arducopter
+  std::string out_dir = "out/ardupilot";
+  double speed = -1;  // ArduPilot's --speedup; < 0: the scenario's speed cap (1 when uncapped)
+};
+
+struct ArduPilotInstance {
+  std::string vehicle;
+  int instance = 0;
+  int sysid = 1;
+  std::string work_dir, log_path;
+  std::vector<std::string> argv;  // the whole command line
+  int mavlink_tcp_port = 5760;  // SERIAL0, where a ground station connects
+  pid_t pid = -1;  // while it runs; also its process group
+};
+
+class ArduPilotLauncher {
+ public:
+  // checks the checkout (the binary, the defaults) and every vehicle's
+  // link; throws ConfigError naming the vehicle or the missing file
+  ArduPilotLauncher(const Scenario& scenario, const ArduPilotLaunchOptions& options);
+  ~ArduPilotLauncher();
+  ArduPilotLauncher(const ArduPilotLauncher&) = delete;
+  ArduPilotLauncher& operator=(const ArduPilotLauncher&) = delete;
+
+  void start();  // throws std::runtime_error when a process cannot be started
+  void stop();
+  const std::vector<ArduPilotInstance>& instances() const { return instances_; }
+  int exited();  // instances whose process has exited (checked without waiting)
+
+ private:
+  std::vector<ArduPilotInstance> instances_;
+};
+
+}  // namespace hilsim::runtime
