@@ -15,8 +15,12 @@
 // added once per output at its own rate, so sigma = density * sqrt(rate_hz)
 // either way.
 //
-// Defaults are the noise values of PX4's Gazebo SITL IMU (iris/x500 models,
-// ADIS16448-like), with turn-on biases off.
+// Defaults are the white-noise densities of PX4's Gazebo SITL IMU
+// (iris/x500 models, ADIS16448-like), with turn-on biases off. The accel bias
+// walks 4e-4 m/s^2/sqrt(s), not Gazebo's 0.006: Allan-variance fits of MEMS
+// IMUs give 4e-5..4e-4, and PX4's EKF2 models 3e-3 (EKF2_ACC_B_NOISE). With
+// 0.006 the bias outran EKF2's estimate and PX4's hold wandered 0.15 m
+// (docs/fidelity.md).
 // Thread safety: none; one Imu per vehicle, driven from the sim thread.
 
 #include <cstdint>
@@ -36,7 +40,7 @@ struct ImuConfig {
   int delay_samples = 0;
 
   // accelerometer (m/s^2)
-  NoiseModelConfig accel_noise{0.00186, 0.006, 300.0, 0.0};
+  NoiseModelConfig accel_noise{0.00186, 4e-4, 300.0, 0.0};
   Vec3 accel_constant_bias_m_s2 = Vec3::Zero();
   Vec3 accel_scale = Vec3::Ones();
   double accel_range_m_s2 = 16.0 * kStandardGravity;

@@ -9,7 +9,7 @@
 // sensors:                       # read_sensor_suite_config
 //   seed: 7
 //   imu: {rate_hz: 250, average_substeps: true, delay_samples: 0,
-//         accel: {noise_density: 0.00186, bias_random_walk: 0.006, bias_correlation_time_s: 300,
+//         accel: {noise_density: 0.00186, bias_random_walk: 0.0004, bias_correlation_time_s: 300,
 //                 turn_on_bias_stddev: 0, constant_bias: [0, 0, 0], scale: [1, 1, 1], range_m_s2: 156.9},
 //         gyro:  {... the same noise keys ..., range_deg_s: 2000}}
 //   magnetometer: {enabled, rate_hz, delay_samples|delay_s, <noise keys>, constant_bias: [..], scale: [..], range_gauss}

@@ -20,7 +20,7 @@
 const dgram = require('dgram');
 const fs = require('fs');
 const { PassThrough } = require('stream');
-const { loadMavlink, options } = require('./gcs_common');
+const { loadMavlink, options, keepFrames } = require('./gcs_common');
 const mavlink = loadMavlink();
 const { common, minimal } = mavlink;
 
@@ -66,7 +66,12 @@ function command(cmd, p = []) {
   send(c);
 }
 
-const s = { phase: 'wait', armed: false, askedRate: false, tTakeoffMs: null, lastMs: 0, samples: [], homes: [], lastSend: 0, maxAlt: -1e9 };
+const s = { phase: 'wait', armed: false, askedRate: false, tTakeoffMs: null, takeoffAcked: false, takeoffSentMs: null, lastMs: 0, samples: [], homes: [], lastSend: 0, maxAlt: -1e9 };
+
+function phase(p) {
+  process.stderr.write(`takeoff_hold: ${s.phase} -> ${p} at vehicle time ${(s.lastMs / 1000).toFixed(2)} s\n`);
+  s.phase = p;
+}
 
 function onPacket(packet) {
   if (packet.header.sysid !== sysid || packet.header.compid !== 1) return;
@@ -80,8 +85,18 @@ function onPacket(packet) {
         command(common.MavCmd.SET_MESSAGE_INTERVAL, [common.GlobalPositionInt.MSG_ID, 50000]);
         s.askedRate = true;
       }
-      if (s.phase === 'wait') s.phase = 'arm';
-      if (s.phase === 'arm' && s.armed) { s.phase = 'takeoff'; s.lastSend = 0; }
+      // PX4 in AUTO.TAKEOFF (main mode 4, sub mode 2): the command took, even if its ACK was lost
+      if (((m.customMode >> 16) & 0xff) === 4 && ((m.customMode >> 24) & 0xff) === 2) s.takeoffAcked = true;
+      if (s.phase === 'wait') phase('arm');
+      if (s.phase === 'arm' && s.armed) { phase('takeoff'); s.lastSend = 0; }
+      // disarmed before it climbed (PX4 disarms an idle vehicle after COM_DISARM_PRFLT): arm again
+      if (s.phase === 'takeoff' && !s.armed && s.tTakeoffMs === null) { phase('arm'); s.takeoffAcked = false; s.takeoffSentMs = null; }
+      break;
+    case common.CommandAck.MSG_ID:
+      // PX4 takes off to MIS_TAKEOFF_ALT above where it is when the command
+      // arrives: a repeat once it climbs would raise the target. Repeated
+      // only while unanswered, as QGroundControl retries a command.
+      if (m.command === common.MavCmd.NAV_TAKEOFF && m.result === common.MavResult.ACCEPTED) s.takeoffAcked = true;
       break;
     case common.HomePosition.MSG_ID: {
       const alt = m.altitude / 1000;
@@ -112,7 +127,9 @@ function onPacket(packet) {
 
 const input = new PassThrough();
 input.pipe(new mavlink.MavLinkPacketSplitter()).pipe(new mavlink.MavLinkPacketParser()).on('data', onPacket);
-sock.on('message', (msg, rinfo) => { if (!peer) peer = rinfo; input.write(msg); });
+const wanted = new Set([minimal.Heartbeat.MSG_ID, common.CommandAck.MSG_ID, common.HomePosition.MSG_ID,
+  common.GlobalPositionInt.MSG_ID]);
+sock.on('message', (msg, rinfo) => { if (!peer) peer = rinfo; input.write(keepFrames(msg, wanted)); });
 sock.on('error', (e) => { process.stderr.write(`takeoff_hold: ${e.message}\n`); process.exit(2); });
 sock.bind(port, '127.0.0.1');
 const ticker = setInterval(() => {
@@ -120,7 +137,13 @@ const ticker = setInterval(() => {
   if (now - s.lastSend < 1000) return;
   s.lastSend = now;
   if (s.phase === 'arm') command(common.MavCmd.COMPONENT_ARM_DISARM, [1]);
-  if (s.phase === 'takeoff' && s.tTakeoffMs === null) command(common.MavCmd.NAV_TAKEOFF, [0, 0, 0, NaN, NaN, NaN, NaN]);
+  // a repeat after 10 s of the vehicle's time (PX4 lifts off within 5 s), not of ours: at 32x a wall
+  // second is half a minute of flight
+  if (s.phase === 'takeoff' && !s.takeoffAcked && s.tTakeoffMs === null &&
+      (s.takeoffSentMs === null || s.lastMs - s.takeoffSentMs >= 10000)) {
+    s.takeoffSentMs = s.lastMs;
+    command(common.MavCmd.NAV_TAKEOFF, [0, 0, 0, NaN, NaN, NaN, NaN]);
+  }
 }, 50);
 setTimeout(() => finish(1), timeoutS * 1000);
 

@@ -184,6 +184,29 @@ TEST(FrameworkCore, LockstepIsDeterministic) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << "z " << a[2] << " vs " << b[2];
 }
 
+// the speed cap changes when things happen on the wall clock, never what
+// happens in sim time: uncapped, 2x and 4x give the same flight to the bit
+TEST(FrameworkCore, LockstepResultsDoNotDependOnTheSpeedFactor) {
+  auto run = [](const std::string& speed) {
+    FleetRun r = start_fleet(fleet_yaml(1, 3.0, "  speed: " + speed + "\n"), 1);
+    EXPECT_TRUE(wait_for([&] { return r.core->sessions()[0]->finished(); }, 60));
+    r.core->stop();
+    for (auto& d : r.doubles) d->stop();
+    const VehicleSession& s = *r.core->sessions()[0];
+    const auto& st = s.vehicle().truth().state;
+    return std::vector<double>{
+        st.p_ned_m.x(),    st.p_ned_m.y(),    st.p_ned_m.z(),    st.v_ned_m_s.z(),
+        st.q_ned_body.w(), st.q_ned_body.x(), st.q_ned_body.z(), static_cast<double>(s.stats().exchanges)};
+  };
+  const auto uncapped = run("0"), x2 = run("2"), x4 = run("4");
+  ASSERT_EQ(uncapped.size(), x2.size());
+  EXPECT_GT(-uncapped[2], 0.5) << "the double did not climb: nothing to compare";
+  EXPECT_EQ(std::memcmp(uncapped.data(), x2.data(), uncapped.size() * sizeof(double)), 0)
+      << "z " << uncapped[2] << " uncapped vs " << x2[2] << " at 2x";
+  EXPECT_EQ(std::memcmp(uncapped.data(), x4.data(), uncapped.size() * sizeof(double)), 0)
+      << "z " << uncapped[2] << " uncapped vs " << x4[2] << " at 4x";
+}
+
 TEST(FrameworkCore, StalledAutopilotTimesOutAndRecovers) {
   FleetRun r = start_fleet(fleet_yaml(1, 0), 1);
   VehicleSession& s = *r.core->sessions()[0];
