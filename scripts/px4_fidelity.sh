@@ -7,26 +7,31 @@
 # (RMS) and test ratios, from PX4's own log.
 #
 # usage: HILSIM_PX4_BUILD=<build> HILSIM_JMAVSIM=<jMAVSim>/out/production \
-#          scripts/px4_fidelity.sh [--speeds "1 8 32"] [--repeat N] [--sims "hilsim jmavsim"]
-# per run: out/bench/px4_hold/<sim>_<speed>_<run>.jsonl (the two lines of px4_takeoff_hold.sh)
+#          scripts/px4_fidelity.sh [--speeds "1 8 32"] [--repeat N] [--sims "hilsim jmavsim"] [--only "SIM:SPEED ..."] [--table]
+# per run: out/bench/px4_hold/<sim>_<speed>_<run>.jsonl (the two lines of px4_takeoff_hold.sh) and .ulg (PX4's log)
+# --only: run just these cases (the table still covers --speeds x --sims); --table: run nothing, tabulate
 set -u
 src=$(cd "$(dirname "$0")/.." && pwd)
-speeds="1 8 32" repeat=3 sims="hilsim jmavsim"
+speeds="1 8 32" repeat=3 sims="hilsim jmavsim" only="" table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --speeds) speeds=$2; shift 2 ;;
     --repeat) repeat=$2; shift 2 ;;
     --sims) sims=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
+    --table) table_only=1; shift ;;
     *) echo "px4_fidelity.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
 out=$src/out/bench/px4_hold
 mkdir -p "$out"
-for run in $(seq 1 "$repeat"); do
+[ "$table_only" = 1 ] && repeat_runs=0 || repeat_runs=$repeat
+for run in $(seq 1 "$repeat_runs"); do
   for speed in $speeds; do
     for sim in $sims; do
+      [ -n "$only" ] && case " $only " in *" $sim:$speed "*) ;; *) continue ;; esac
       echo "px4_fidelity: run $run/$repeat: $sim at PX4 speed factor $speed ..." >&2
-      HOLD_SIM=$sim "$src/scripts/px4_takeoff_hold.sh" "$speed" > "$out/${sim}_${speed}_${run}.jsonl" 2> "$out/${sim}_${speed}_${run}.log"
+      HOLD_SIM=$sim HOLD_ULOG="$out/${sim}_${speed}_${run}.ulg" "$src/scripts/px4_takeoff_hold.sh" "$speed" > "$out/${sim}_${speed}_${run}.jsonl" 2> "$out/${sim}_${speed}_${run}.log"
     done
   done
 done

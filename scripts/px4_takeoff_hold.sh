@@ -13,7 +13,7 @@
 # jMAVSim (-r 250 -lockstep -no-gui; MODEL and HOLD_SENSORS do not apply).
 # HOLD_SENSORS='{gps: {vertical_gm_stddev_m: 0}}' overrides the vehicle's sensors
 # (e.g. to take one error source out); KEEP=1 keeps the run's directory (PX4's
-# ULog under px4/log/) and prints its path.
+# ULog under px4/log/) and prints its path; HOLD_ULOG=FILE copies the flight's ULog there.
 set -u
 speed=${1:?speed factor} model=${2:-iris} envf=${3:-}
 src=$(cd "$(dirname "$0")/.." && pwd)
@@ -54,3 +54,4 @@ cat hold.json
 # the flight's log: the largest (a disarm before takeoff leaves short ones)
 ulg=$(ls -S px4/log/*/*.ulg 2>/dev/null | head -1)
 [ -n "$ulg" ] && /usr/bin/python3 "$src/scripts/px4_ulog_summary.py" "$ulg"
+[ -n "$ulg" ] && [ -n "${HOLD_ULOG:-}" ] && cp "$ulg" "$HOLD_ULOG"

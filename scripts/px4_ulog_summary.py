@@ -23,7 +23,8 @@ SCALARS = {'int8_t': 'b', 'uint8_t': 'B', 'int16_t': 'h', 'uint16_t': 'H', 'int3
 
 def read_ulog(path, topics):
     """{topic: [record dict]} for instance 0 of each wanted topic"""
-    data = open(path, 'rb').read()
+    with open(path, 'rb') as f:
+        data = f.read()
     if data[:7] != b'ULog\x01\x12\x35':
         sys.exit(f'{path}: not a ULog file')
     formats, subs, out = {}, {}, {t: [] for t in topics}
@@ -88,7 +89,11 @@ def main():
         sys.exit(f'{a.log}: no vehicle_local_position')
     t = np.array([r['timestamp'] for r in lp]) / 1e6
     z = np.array([r['z'] for r in lp])
-    climbed = np.nonzero(z < -0.5)[0]
+    # the climb after the first arming (before it, a starting estimator's z means nothing)
+    armed = [r['timestamp'] / 1e6 for r in d['vehicle_status'] if r['arming_state'] == 2]
+    if not armed:
+        sys.exit(f'{a.log}: the vehicle was never armed')
+    climbed = np.nonzero((z < -0.5) & (t >= armed[0]))[0]
     if len(climbed) == 0:
         sys.exit(f'{a.log}: the vehicle never climbed past 0.5 m')
     t0 = t[climbed[0]] + a.from_takeoff
