@@ -54,10 +54,7 @@ YAML
     "$B/hilsim" run "$scratch/s.yaml" > "$scratch/sim.txt" 2> "$scratch/sim.log" &
     spid=$!
   else
-    (cd "$JM" && PX4_SIM_SPEED_FACTOR=$speed exec java --add-exports java.base/java.lang=ALL-UNNAMED \
-       --add-exports java.desktop/sun.awt=ALL-UNNAMED --add-exports java.desktop/sun.java2d=ALL-UNNAMED \
-       -XX:GCTimeRatio=20 -jar jmavsim_run.jar -tcp 127.0.0.1:4560 -r 250 -lockstep -no-gui \
-       > "$scratch/sim.log" 2>&1) &
+    HILSIM_JMAVSIM=$JM "$src/scripts/jmavsim_run.sh" "$speed" -XX:GCTimeRatio=20 > "$scratch/sim.log" 2>&1 &
     spid=$!
   fi
   sleep 1.5

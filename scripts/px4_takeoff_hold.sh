@@ -39,9 +39,7 @@ g=$!
 if [ "$sim" = hilsim ]; then
   "$B/hilsim" run s.yaml > core.txt 2> core.log &
 else
-  (cd "$HILSIM_JMAVSIM" && PX4_SIM_SPEED_FACTOR=$speed exec java --add-exports java.base/java.lang=ALL-UNNAMED \
-     --add-exports java.desktop/sun.awt=ALL-UNNAMED --add-exports java.desktop/sun.java2d=ALL-UNNAMED \
-     -jar jmavsim_run.jar -tcp 127.0.0.1:4560 -r 250 -lockstep -no-gui > "$out/core.log" 2>&1) &
+  "$src/scripts/jmavsim_run.sh" "$speed" > "$out/core.log" 2>&1 &
 fi
 c=$!
 sleep 1.5
