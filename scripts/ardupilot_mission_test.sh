@@ -5,8 +5,10 @@
 # uploads a mission with the mission protocol (home slot, takeoff, a square,
 # land), switches to GUIDED, arms, starts it and follows every vehicle until
 # it has landed and disarmed. Fails when a vehicle misses a waypoint by more
-# than ArduCopter's waypoint radius (WPNAV_RADIUS 2 m), did not land, or an
-# ArduCopter process is left running after hilsim stopped.
+# than ArduCopter's waypoint radius (WPNAV_RADIUS 2 m), did not land, the
+# live view's vehicle list (GET /api/state, from the telemetry link the
+# launcher gives each ArduPilot on SERIAL2) never showed it armed in AUTO, or
+# an ArduCopter process is left running after hilsim stopped.
 #
 # usage: ardupilot_mission_test.sh HILSIM_BUILD_DIR SCENARIO VEHICLES [SPEEDUP]
 # needs HILSIM_ARDUPILOT_DIR (docs/autopilots/ardupilot.md); without it: exit 77 (ctest: skipped)
@@ -29,9 +31,12 @@ trap cleanup EXIT
 cd "$work"
 ports= ids=
 for ((i = 0; i < n; ++i)); do ports+="${ports:+,}$((5760 + 10 * i))"; ids+="${ids:+,}$((i + 1))"; done
+web_port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 "$build/apps/hilsim" run "$scenario" --ardupilot "$ap" --ardupilot-out "$work/ap" --speed "$speedup" --quiet \
-  > core.txt 2> core.log &
+  --web "127.0.0.1:$web_port" > core.txt 2> core.log &
 core=$!
+/usr/bin/python3 "$src/scripts/vehicle_list.py" poll "$web_port" > states.jsonl 2> poll.log &
+poller=$!
 node "$src/tools/gcs/mission_gcs.js" --tcp "$ports" --vehicles "$ids" --side 12 --alt 8 --land land --tol 2.0 \
   --timeout 280 > gcs.jsonl 2> gcs.log &
 gcs=$!
@@ -42,6 +47,7 @@ if ! kill -0 "$core" 2>/dev/null; then
 fi
 wait "$gcs"
 status=$?
+kill "$poller" 2>/dev/null
 kill -INT "$core"; wait "$core"; core_status=$?; core=
 cat gcs.jsonl
 grep "ArduPilot -I" core.log
@@ -51,5 +57,6 @@ sed -n '/vehicle /,$p' core.txt
 for ((i = 0; i < n; ++i)); do
   grep -q "connected to tcp 127.0.0.1:$((5760 + 10 * i))" gcs.log || { echo "FAIL: ArduPilot -I $i never answered on $((5760 + 10 * i))"; exit 1; }
 done
+/usr/bin/python3 "$src/scripts/vehicle_list.py" check states.jsonl --mode AUTO || exit 1
 if pgrep -f "$ap/build/sitl/bin/arducopter" >/dev/null; then echo "FAIL: an ArduCopter is still running after hilsim stopped"; exit 1; fi
-echo "ok: hilsim launched $n ArduCopter SITL instance(s) and each flew its mission"
+echo "ok: hilsim launched $n ArduCopter SITL instance(s), each flew its mission and the vehicle list showed it"

@@ -3,7 +3,9 @@
 # SITL instances (-i 0..2, one working directory and log each); a node-mavlink
 # ground station that answers every sender (as QGroundControl) hears all
 # three on their own ports 18570..18572, uploads a mission to each, arms
-# them and follows them until all have landed.
+# them and follows them until all have landed. Meanwhile the live view's
+# vehicle list (GET /api/state) must show each PX4 armed and in MISSION,
+# from the telemetry instance the launcher adds to each PX4 (UDP 17570+N).
 #
 # usage: px4_fleet_test.sh HILSIM_BUILD_DIR
 # needs HILSIM_PX4_BUILD (docs/autopilots/px4.md); without it: exit 77 (ctest: skipped)
@@ -33,10 +35,14 @@ YAML
 node "$src/tools/gcs/mission_gcs.js" --port 14550 --vehicles 1,2,3 --side 12 --alt 8 --timeout 240 --land land \
   --reply all > gcs.jsonl 2> gcs.log &
 gcs=$!
-"$build/apps/hilsim" run fleet.yaml --px4 "$px4" --px4-out "$work/px4" > core.txt 2> core.log &
+web_port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+"$build/apps/hilsim" run fleet.yaml --px4 "$px4" --px4-out "$work/px4" --web "127.0.0.1:$web_port" > core.txt 2> core.log &
 core=$!
+/usr/bin/python3 "$src/scripts/vehicle_list.py" poll "$web_port" > states.jsonl 2> poll.log &
+poller=$!
 wait "$gcs"
 status=$?
+kill "$poller" 2>/dev/null
 kill -INT "$core"; wait "$core"; core_status=$?; core=
 cat gcs.jsonl
 grep heard gcs.log
@@ -47,5 +53,6 @@ for i in 0 1 2; do
   grep -q "heard 127.0.0.1:$((18570 + i))" gcs.log || { echo "FAIL: PX4 -i $i never heard on 1857$i"; exit 1; }
   [ -s "px4/uav$((i + 1))/px4.log" ] || { echo "FAIL: no log for uav$((i + 1))"; exit 1; }
 done
+/usr/bin/python3 "$src/scripts/vehicle_list.py" check states.jsonl --mode MISSION --names uav1,uav2,uav3 || exit 1
 if pgrep -f "$px4/bin/px4 -d" >/dev/null; then echo "FAIL: a PX4 is still running after hilsim stopped"; exit 1; fi
-echo "ok: hilsim launched three PX4 SITL instances and each flew its mission"
+echo "ok: hilsim launched three PX4 SITL instances, each flew its mission and the vehicle list showed it"

@@ -47,6 +47,7 @@ EndpointLink& EndpointHub::make_link(Attached& a, io::Endpoint& ep, const std::s
   auto link = std::make_unique<EndpointLink>(name, ep);
   link->in_filter = a.options.in_filter;
   link->out_filter = a.options.out_filter;
+  link->observe_only = a.options.observe_only;
   if (a.options.signing.any()) {
     link->signing = std::make_unique<LinkSigning>(a.options.signing);
     link->parser.set_signature_verifier(&link->signing->verifier());

@@ -47,6 +47,7 @@ struct AttachOptions {
   ImpairmentConfig impair_in;  // frames from the endpoint to the router
   ImpairmentConfig impair_out;  // frames from the router to the endpoint
   SigningConfig signing;  // key file, require, sign_outgoing
+  bool observe_only = false;  // Link::observe_only
 };
 
 class EndpointHub {

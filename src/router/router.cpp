@@ -35,7 +35,7 @@ void Router::add_link(Link& link) {
     if (!slots_[i]) {
       slots_[i] = &link;
       link.index_ = static_cast<int>(i);
-      active_.set(i);
+      if (!link.observe_only) active_.set(i);  // routes are learned only from frames it forwards
       return;
     }
   throw std::length_error("router: more than " + std::to_string(kMaxLinks) + " links");
@@ -127,6 +127,11 @@ void Router::route(Link& from, const mavlink::Frame& frame, TimeNs rx_ns) {
     ++from.stats.rx_filtered;
     return;
   }
+  if (from.observe_only) {
+    ++counters_.observed_only;
+    if (tap_) tap_(from, frame);
+    return;
+  }
   ++counters_.routed;
   if (tap_) tap_(from, frame);
   learn(from.index_, frame);
@@ -168,15 +173,18 @@ std::string Router::format_stats() const {
         static_cast<unsigned long long>(l->stats.rx_filtered), static_cast<unsigned long long>(l->stats.tx_filtered));
     out += line;
   }
-  std::snprintf(line, sizeof line,
-                "  routed %llu (broadcast %llu, targeted %llu, unknown target %llu, unknown msgid %llu, reboots %llu)\n"
-                "  forwarding latency: p50 %.1f us  p99 %.1f us  max %.1f us  (%llu samples)\n",
-                static_cast<unsigned long long>(counters_.routed), static_cast<unsigned long long>(counters_.broadcast),
-                static_cast<unsigned long long>(counters_.targeted),
-                static_cast<unsigned long long>(counters_.unknown_target),
-                static_cast<unsigned long long>(counters_.unknown_msgid),
-                static_cast<unsigned long long>(counters_.reboots_detected), latency_.percentile_us(0.5),
-                latency_.percentile_us(0.99), latency_.max_us(), static_cast<unsigned long long>(latency_.count()));
+  const std::string observed =
+      counters_.observed_only ? ", observed only " + std::to_string(counters_.observed_only) : std::string();
+  std::snprintf(
+      line, sizeof line,
+      "  routed %llu (broadcast %llu, targeted %llu, unknown target %llu, unknown msgid %llu, reboots %llu)"
+      "%s\n"
+      "  forwarding latency: p50 %.1f us  p99 %.1f us  max %.1f us  (%llu samples)\n",
+      static_cast<unsigned long long>(counters_.routed), static_cast<unsigned long long>(counters_.broadcast),
+      static_cast<unsigned long long>(counters_.targeted), static_cast<unsigned long long>(counters_.unknown_target),
+      static_cast<unsigned long long>(counters_.unknown_msgid),
+      static_cast<unsigned long long>(counters_.reboots_detected), observed.c_str(), latency_.percentile_us(0.5),
+      latency_.percentile_us(0.99), latency_.max_us(), static_cast<unsigned long long>(latency_.count()));
   out += line;
   return out;
 }

@@ -59,6 +59,10 @@ class Link {
 
   const std::string& name() const { return name_; }
   Filter in_filter, out_filter;
+  // heard, never forwarded or sent to: its frames reach the tap (the tlog,
+  // the vehicle list) and stop there (a second telemetry stream of a vehicle
+  // that already has its own links, e.g. PX4 SITL's extra instance for hilsim)
+  bool observe_only = false;
   LinkStats stats;
   // set by the router while the link is added
   int router_index() const { return index_; }
@@ -80,6 +84,7 @@ struct RouterCounters {
   std::uint64_t unknown_msgid = 0;  // forwarded as broadcast, unchanged
   std::uint64_t reboots_detected = 0;
   std::uint64_t invalid_source = 0;  // sysid 0 as source: dropped
+  std::uint64_t observed_only = 0;  // from observe-only links: tapped, not forwarded
 };
 
 class Router {

@@ -33,7 +33,8 @@ std::string fixed(double x, int digits) {
 
 }  // namespace
 
-ArduPilotLauncher::ArduPilotLauncher(const Scenario& scenario, const ArduPilotLaunchOptions& options) {
+ArduPilotLauncher::ArduPilotLauncher(const Scenario& scenario, const ArduPilotLaunchOptions& options)
+    : options_(options) {
   const fs::path dir = fs::absolute(options.dir);
   for (const VehicleConfig& v : scenario.vehicles) {
     if (v.link.kind != LinkKind::kArduPilotJson) continue;
@@ -85,6 +86,10 @@ ArduPilotLauncher::ArduPilotLauncher(const Scenario& scenario, const ArduPilotLa
                   fixed(scenario.origin.alt_m, 2) + "," + fixed(v.pose.yaw_deg, 1),
               "--defaults",
               files};
+    if (options.telemetry_port > 0) {
+      a.argv.push_back("--serial2");
+      a.argv.push_back("udpclient:127.0.0.1:" + std::to_string(options.telemetry_port));
+    }
     instances_.push_back(a);
   }
   if (instances_.empty()) throw ConfigError(scenario.file + ": --ardupilot: no vehicle has an ardupilot-json link");
@@ -100,6 +105,9 @@ void ArduPilotLauncher::start() {
       std::ofstream out(parm);
       out << "# written by hilsim run --ardupilot for vehicle '" << a.vehicle << "'\n"
           << "SYSID_THISMAV " << a.sysid << "\n";
+      if (options_.telemetry_port > 0)
+        out << "# SERIAL2: MAVLink 2 to hilsim's vehicle list, SYS_STATUS and GPS_RAW_INT at 2 Hz\n"
+               "SERIAL2_PROTOCOL 2\nSR2_EXT_STAT 2\n";
       if (!out) throw std::runtime_error(parm.string() + ": cannot write");
     }
     ChildSpec c;

@@ -15,6 +15,11 @@
 //                      from it, and ArduPilot places them relative to --home
 //   speedup            the scenario's speed cap (1 when uncapped: ArduPilot
 //                      paces itself on this link)
+//   telemetry          with a telemetry port P: SERIAL2 as a UDP client of
+//                      127.0.0.1:P (`--serial2 udpclient:127.0.0.1:P`,
+//                      SERIAL2_PROTOCOL 2, SR2_EXT_STAT 2 in hilsim.parm), an
+//                      observe-only endpoint of hilsim's router, for the
+//                      vehicle list (SERIAL2's TCP 5763+10N is then not served)
 //   output             OUT/<vehicle>/arducopter.log
 // Instance N sends its servo packets to UDP 9002 + 10 N and serves its
 // MAVLink on TCP 5760 + 10 N (SERIAL0), so each vehicle's link port must be
@@ -36,6 +41,7 @@ struct ArduPilotLaunchOptions {
   std::string dir;  // an ArduPilot checkout with build/sitl/bin/arducopter
   std::string out_dir = "out/ardupilot";
   double speed = -1;  // ArduPilot's --speedup; < 0: the scenario's speed cap (1 when uncapped)
+  int telemetry_port = 0;  // UDP port on 127.0.0.1 for SERIAL2; 0: none
 };
 
 struct ArduPilotInstance {
@@ -63,6 +69,7 @@ class ArduPilotLauncher {
   int exited();  // instances whose process has exited (checked without waiting)
 
  private:
+  ArduPilotLaunchOptions options_;
   std::vector<ArduPilotInstance> instances_;
 };
 

@@ -242,6 +242,11 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
   };
   for (const RouterEndpointConfig& e : scenario_.ground_stations) endpoint_ports_.push_back(attach(e, {}));
   for (const RouterEndpointConfig& e : scenario_.endpoints) endpoint_ports_.push_back(attach(e, {}));
+  for (const std::string& spec : options_.observe) {
+    router::AttachOptions a;
+    a.observe_only = true;
+    observe_ports_.push_back(gs_->add_endpoint(spec, a));
+  }
   for (auto& shard : shards_)
     for (VehicleSession* s : shard->sessions()) {
       // PX4 SITL serves its own MAVLink: the router stays out of its way;

@@ -38,6 +38,9 @@ struct RunOptions {
   bool busy_poll = false;  // event shards spin instead of blocking
   // the synthetic world; null: none (no SE thread runs)
   std::shared_ptr<SyntheticEnvironment> world;
+  // --observe: endpoints whose MAVLink the router hears (vehicle list, tlog)
+  // but never forwards or sends to (router::Link::observe_only)
+  std::vector<std::string> observe;
 };
 
 class FrameworkCore {
@@ -59,6 +62,8 @@ class FrameworkCore {
   // the local port of the scenario's i-th router endpoint (ground_stations first, then endpoints):
   // the OS's pick for a `udp-server:HOST:0`; 0 for one without a port of its own
   std::uint16_t endpoint_port(std::size_t i) const { return i < endpoint_ports_.size() ? endpoint_ports_[i] : 0; }
+  // the local port of the i-th --observe endpoint (the OS's pick for port 0)
+  std::uint16_t observe_port(std::size_t i) const { return i < observe_ports_.size() ? observe_ports_[i] : 0; }
   VehicleSession* session(const std::string& name) const;
   const Scenario& scenario() const { return scenario_; }
   double wall_seconds() const { return wall_s_; }
@@ -95,6 +100,7 @@ class FrameworkCore {
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
   std::vector<std::uint16_t> endpoint_ports_;
+  std::vector<std::uint16_t> observe_ports_;
   std::unique_ptr<TelemetryBoard> telemetry_;  // outlives gs_
   std::unique_ptr<GroundStation> gs_;
   std::thread se_thread_;

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -34,6 +35,20 @@ std::vector<std::pair<std::string, std::string>> read_px4_env_file(const std::st
   return out;
 }
 
+void write_telemetry_rc(const std::string& path, const std::string& px4_rc, int local_port, int remote_port) {
+  std::ofstream out(path);
+  const std::string u = std::to_string(local_port);
+  // PX4's own links first, unchanged; then one low-rate link for hilsim
+  out << "#!/bin/sh\n"
+         "# written by hilsim run --px4: PX4's MAVLink links, then one for hilsim's vehicle list\n"
+         ". "
+      << px4_rc << "\n"
+      << "mavlink start -u " << u << " -o " << remote_port << " -r 20000 -m minimal\n"
+      << "mavlink stream -u " << u << " -s SYS_STATUS -r 1\n"
+      << "mavlink stream -u " << u << " -s GPS_RAW_INT -r 1\n";
+  if (!out.flush()) throw std::runtime_error(path + ": cannot write PX4's MAVLink start file");
+}
+
 Px4Launcher::Px4Launcher(const Scenario& scenario, const Px4LaunchOptions& options) : options_(options) {
   const fs::path build(options.build_dir);
   if (!fs::is_regular_file(build / "bin" / "px4") || !fs::is_directory(build / "etc")) {
@@ -43,6 +58,11 @@ Px4Launcher::Px4Launcher(const Scenario& scenario, const Px4LaunchOptions& optio
   for (const VehicleConfig& v : scenario.vehicles) {
     if (v.link.kind != LinkKind::kPx4SitlTcp) continue;
     const int expected = 4560 + v.instance;
+    if (v.sysid != v.instance + 1) {
+      throw ConfigError(scenario.file + ": vehicle '" + v.name + "': --px4 starts PX4 -i " +
+                        std::to_string(v.instance) + ", which sets MAV_SYS_ID " + std::to_string(v.instance + 1) +
+                        ", but the vehicle's sysid is " + std::to_string(v.sysid));
+    }
     if (v.link.port != 0 && v.link.port != expected) {
       throw ConfigError(scenario.file + ": vehicle '" + v.name + "': --px4 starts PX4 -i " +
                         std::to_string(v.instance) + ", which connects to TCP " + std::to_string(expected) +
@@ -76,6 +96,14 @@ void Px4Launcher::start() {
     c.env.emplace_back("PX4_SIM_MODEL", options_.sim_model);
     if (!p.env_file.empty())
       for (auto& kv : read_px4_env_file(p.env_file)) c.env.push_back(kv);
+    if (options_.telemetry_port > 0) {
+      p.rc_dir = fs::absolute(fs::path(p.work_dir) / "hilsim-rc").string();
+      fs::create_directories(p.rc_dir);
+      write_telemetry_rc(p.rc_dir + "/px4-rc.mavlink", (build / "etc" / "init.d-posix" / "px4-rc.mavlink").string(),
+                         px4_telemetry_local_port(p.instance), options_.telemetry_port);
+      const char* path = std::getenv("PATH");
+      c.env.emplace_back("PATH", p.rc_dir + ":" + (path ? path : "/usr/bin:/bin"));
+    }
     c.argv = {(build / "bin" / "px4").string(), "-d", "-i", std::to_string(p.instance), (build / "etc").string()};
     c.work_dir = p.work_dir;
     c.log_path = p.log_path;

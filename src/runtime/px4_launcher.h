@@ -10,8 +10,16 @@
 //                      of the preset's parameter file share/hilsim/scenarios/
 //                      px4/<model>.env when there is one (x500.env)
 //   output             OUT/<vehicle>/px4.log (stdout and stderr)
+//   telemetry          with a telemetry port P: one more PX4 MAVLink instance
+//                      (`mavlink start -u 17570+N -o P -m minimal`, plus
+//                      SYS_STATUS and GPS_RAW_INT at 1 Hz) aimed at hilsim's
+//                      observe-only endpoint, for the vehicle list. It goes in
+//                      through PX4's own hook: rcS sources px4-rc.mavlink from
+//                      PATH, so OUT/<vehicle>/hilsim-rc/px4-rc.mavlink (PX4's
+//                      file, then that line) is put first on the PATH.
 // PX4 instance N connects to TCP 4560+N, so each vehicle's link port must be
-// 4560 + its instance (the default). stop() sends SIGTERM to each PX4's
+// 4560 + its instance (the default), and PX4 sets MAV_SYS_ID N+1, so the
+// vehicle's system id must be N+1 (the default). stop() sends SIGTERM to each PX4's
 // process group, waits up to 3 s, then SIGKILL: nothing is left running.
 //
 // Thread safety: one owner thread.
@@ -30,12 +38,18 @@ struct Px4LaunchOptions {
   std::string out_dir = "out/px4";  // one working directory per vehicle below it
   std::string autostart = "10016";  // PX4_SYS_AUTOSTART
   std::string sim_model = "none_iris";  // PX4_SIM_MODEL
+  int telemetry_port = 0;  // UDP port on 127.0.0.1 for the extra MAVLink instance; 0: none
 };
+
+// PX4 instance N's local UDP port for that instance (clear of PX4's own
+// 14540+N, 14580+N, 18570+N, 13030+N, 14280+N for N < 1000)
+inline int px4_telemetry_local_port(int instance) { return 17570 + instance; }
 
 struct Px4Instance {
   std::string vehicle;
   int instance = 0;
   std::string work_dir, log_path, env_file;  // env_file empty: none for this model
+  std::string rc_dir;  // the PATH entry with hilsim's px4-rc.mavlink; empty: no telemetry instance
   pid_t pid = -1;  // the px4 process while it runs; also its process group (the start script's shell and helpers)
 };
 
@@ -58,6 +72,9 @@ class Px4Launcher {
   Px4LaunchOptions options_;
   std::vector<Px4Instance> instances_;
 };
+
+// PX4's px4-rc.mavlink (sourced), then the telemetry instance (see above)
+void write_telemetry_rc(const std::string& path, const std::string& px4_rc, int local_port, int remote_port);
 
 // KEY=VALUE lines of a PX4 environment file (comments and blanks skipped);
 // throws ConfigError naming the file and line of anything else

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/endpoint_spec.h"
 #include "io/io_error.h"
 #include "runtime/ardupilot_launcher.h"
 #include "runtime/px4_launcher.h"
@@ -56,7 +57,11 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       c.options.quiet = true;
     else if (a == "--stats")
       c.stats_interval_s = number(a, value(), 0.1, 86400);
-    else if (a == "--px4")
+    else if (a == "--observe") {
+      const std::string& spec = value();
+      io::parse_endpoint_spec(spec);  // a bad spec fails here, naming itself
+      c.options.observe.push_back(spec);
+    } else if (a == "--px4")
       c.px4_build = value();
     else if (a == "--px4-out")
       c.px4_out = value();
@@ -89,14 +94,18 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::puts(
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
-        "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
+        "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--observe ENDPOINT]...\n"
+        "                  [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
         "                  [--ardupilot ARDUPILOT_DIR [--ardupilot-out DIR]]\n"
         "                  [--web [ADDR:]PORT [--web-readonly] [--web-token TOKEN]]\n"
         "  --web PORT  serve the live 3D view and control API (loopback unless ADDR is given; docs/web.md)\n"
+        "  --observe ENDPOINT  hear a vehicle's MAVLink there (e.g. udp-server:127.0.0.1:14601) for the vehicle\n"
+        "              list and the tlog, never routed or answered (for an autopilot that serves its own links)\n"
         "  --px4 DIR   start one unmodified PX4 SITL per px4-sitl vehicle (DIR: "
         "PX4-Autopilot/build/px4_sitl_default),\n"
         "              as px4 -d -i N with PX4_SYS_AUTOSTART=10016 and the preset's "
         "share/hilsim/scenarios/px4/MODEL.env;\n"
+        "              each gets one more MAVLink instance (UDP 17570+N) aimed at an --observe endpoint;\n"
         "              logs in DIR/<vehicle>/px4.log under --px4-out (default out/px4); stopped with the run\n"
         "  --ardupilot DIR  start one unmodified ArduPilot SITL per ardupilot-json vehicle (DIR: an ArduPilot\n"
         "              checkout with build/sitl/bin/arducopter) with -I N, its SITL defaults, the preset's\n"
@@ -125,6 +134,18 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   try {
     const Scenario sc = load_scenario(cmd.scenario);
+    // PX4 SITL serves its own MAVLink; the launcher gives each PX4 one more
+    // instance aimed here, heard for the vehicle list and never routed
+    // (ArduPilot: its SERIAL2 as a UDP client of another)
+    std::size_t px4_tap = 0, ardupilot_tap = 0;
+    if (!cmd.px4_build.empty()) {
+      px4_tap = cmd.options.observe.size();
+      cmd.options.observe.push_back("px4-telemetry=udp-server:127.0.0.1:0");
+    }
+    if (!cmd.ardupilot_dir.empty()) {
+      ardupilot_tap = cmd.options.observe.size();
+      cmd.options.observe.push_back("ardupilot-telemetry=udp-server:127.0.0.1:0");
+    }
     FrameworkCore core(sc, cmd.options);
     std::fprintf(stderr, "hilsim: running '%s' (%zu vehicle(s), %s, %.0f Hz)%s\n", sc.name.c_str(), sc.vehicles.size(),
                  to_string(sc.sync), sc.sim_rate_hz,
@@ -134,6 +155,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       Px4LaunchOptions po;
       po.build_dir = cmd.px4_build;
       po.out_dir = cmd.px4_out;
+      po.telemetry_port = core.observe_port(px4_tap);
       px4 = std::make_unique<Px4Launcher>(sc, po);
     }
     std::unique_ptr<ArduPilotLauncher> ardupilot;
@@ -142,6 +164,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       ao.dir = cmd.ardupilot_dir;
       ao.out_dir = cmd.ardupilot_out;
       if (cmd.options.speed) ao.speed = *cmd.options.speed;
+      ao.telemetry_port = core.observe_port(ardupilot_tap);
       ardupilot = std::make_unique<ArduPilotLauncher>(sc, ao);
     }
     std::thread watcher([&] {

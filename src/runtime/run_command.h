@@ -11,6 +11,7 @@
 //   --busy-poll        event-driven shards spin instead of blocking (lowest latency, burns a core each)
 //   --quiet            no per-vehicle log lines
 //   --stats S          print the router's statistics every S seconds
+//   --observe SPEC     an observe-only router endpoint (vehicle list, tlog; core.h RunOptions::observe)
 //   --px4 BUILD_DIR    start one unmodified PX4 SITL per px4-sitl vehicle (px4_launcher.h),
 //                      working directories and logs under --px4-out (default out/px4)
 //   --px4-out DIR

@@ -169,6 +169,34 @@ TEST(Router, SysidZeroIsInvalidAsSource) {
   EXPECT_THROW(router.add_link(a), std::invalid_argument);
 }
 
+TEST(Router, AnObserveOnlyLinkIsTappedButNeitherForwardedNorSentTo) {
+  Router router;
+  FakeLink gcs("gcs"), px4("px4"), tap("px4-telemetry");
+  tap.observe_only = true;
+  router.add_link(gcs);
+  router.add_link(px4);
+  router.add_link(tap);
+  std::vector<std::uint8_t> tapped;
+  router.set_tap([&](const Link& from, const Frame& f) {
+    if (&from == &tap) tapped.push_back(f.sysid);
+  });
+  // the same vehicle heard on its own link and on the observe-only one
+  router.route(px4, heartbeat(1, 1));
+  router.route(tap, heartbeat(1, 1));
+  EXPECT_EQ(gcs.sent.size(), 1u) << "the observe-only copy must not reach the ground station";
+  EXPECT_EQ(tapped, std::vector<std::uint8_t>{1});
+  EXPECT_EQ(router.counters().observed_only, 1u);
+  EXPECT_EQ(router.counters().routed, 1u);
+  // nothing is sent to it: neither broadcasts nor frames targeted at a system heard only there
+  router.route(gcs, heartbeat(255, 190));
+  router.route(tap, heartbeat(7, 1));
+  router.route(gcs, command_long(255, 190, 7, 1));
+  EXPECT_TRUE(tap.sent.empty());
+  EXPECT_FALSE(router.knows(7));
+  EXPECT_EQ(router.counters().unknown_target, 1u);
+  EXPECT_NE(router.format_stats().find("observed only 2"), std::string::npos) << router.format_stats();
+}
+
 TEST(LatencyHistogram, Percentiles) {
   LatencyHistogram h;
   for (int i = 1; i <= 100; ++i) h.add(i * kNsPerUs);

@@ -81,6 +81,25 @@ TEST_F(FakeArduPilot, StartsOneArduCopterPerVehicleWithItsInstanceSysidAndHomeAn
   EXPECT_EQ(launcher.instances()[2].sysid, 3);
 }
 
+TEST_F(FakeArduPilot, WithATelemetryPortSerial2SendsMavlinkThere) {
+  o_.telemetry_port = 45124;
+  ArduPilotLauncher launcher(copters(2), o_);
+  launcher.start();
+  launcher.stop();
+  for (const ArduPilotInstance& a : launcher.instances()) {
+    const std::size_t at = a.argv.size() - 2;
+    EXPECT_EQ(a.argv[at], "--serial2");
+    EXPECT_EQ(a.argv[at + 1], "udpclient:127.0.0.1:45124");
+    const std::string parm = read(fs::path(a.work_dir) / "hilsim.parm");
+    EXPECT_NE(parm.find("SERIAL2_PROTOCOL 2\n"), std::string::npos) << parm;
+    EXPECT_NE(parm.find("SR2_EXT_STAT 2\n"), std::string::npos) << parm;
+  }
+  // and without one, SERIAL2 is left as ArduPilot has it
+  o_.telemetry_port = 0;
+  ArduPilotLauncher plain(copters(1), o_);
+  for (const std::string& arg : plain.instances()[0].argv) EXPECT_EQ(arg.find("serial2"), std::string::npos);
+}
+
 TEST_F(FakeArduPilot, AnExplicitBasePortIsSpacedAsArduPilotsInstances) {
   // 9002, 9012, 9022: what -I 0, 1, 2 send to
   ArduPilotLauncher launcher(copters(3, ", port: 9002"), o_);

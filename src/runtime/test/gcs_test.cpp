@@ -208,6 +208,60 @@ class GcsSocket {
   mavlink::Parser parser_;
 };
 
+// PX4 SITL's extra MAVLink instance for hilsim (`hilsim run --px4`, or
+// --observe for a PX4 started by hand) fills the vehicle list and is heard
+// by nothing else: the GCS already has PX4's own link
+TEST(GroundStation, AnObservedStreamFillsTheVehicleListAndIsNotRouted) {
+  RunOptions opts;
+  opts.quiet = true;
+  opts.observe = {"px4-telemetry=udp-server:127.0.0.1:0"};
+  FrameworkCore core(parse_scenario("scenario: {name: obs, realtime: false}\n"
+                                    "ground_stations: [udp-server:127.0.0.1:0]\n"
+                                    "vehicles:\n  - {name: uav, model: iris, companion: none,"
+                                    " link: {kind: px4-sitl, port: any}}\n",
+                                    "obs.yaml"),
+                     opts);
+  ASSERT_GT(core.observe_port(0), 0);
+  core.start();
+  GcsSocket gcs(core.endpoint_port(0));
+  mavlink::Heartbeat ghb;
+  ghb.type = 6;
+  ghb.mavlink_version = 3;
+  gcs.send(mavlink::pack(ghb, 255, 190, 0));  // the ground station is now a peer the router could send to
+  int px4_fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(px4_fd, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(core.observe_port(0));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  mavlink::Heartbeat hb;
+  hb.type = 2;
+  hb.autopilot = 12;  // MAV_AUTOPILOT_PX4
+  hb.base_mode = 128 | 1;  // armed, custom mode
+  hb.custom_mode = (4u << 16) | (3u << 24);  // AUTO.LOITER
+  hb.system_status = 4;
+  hb.mavlink_version = 3;
+  mavlink::SysStatus st;
+  st.voltage_battery = 15800;
+  st.battery_remaining = 87;
+  for (std::uint8_t seq = 0; seq < 3; ++seq)
+    for (const mavlink::Frame& f : {mavlink::pack(hb, 1, 1, seq), mavlink::pack(st, 1, 1, seq)})
+      (void)!sendto(px4_fd, f.data(), f.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  const bool heard = wait_for([&] { return core.telemetry().read(0).heartbeats >= 3; }, 10);
+  std::set<int> relayed;
+  gcs.listen(relayed, 300);
+  const VehicleTelemetry t = core.telemetry().read(0);
+  core.request_stop();
+  core.stop();
+  ::close(px4_fd);
+  ASSERT_TRUE(heard) << "the observed heartbeats never reached the vehicle list";
+  EXPECT_TRUE(t.armed);
+  EXPECT_STREQ(t.mode.data(), "HOLD");
+  EXPECT_EQ(t.battery_remaining_pct, 87);
+  EXPECT_NEAR(t.battery_v, 15.8, 1e-3);
+  EXPECT_TRUE(relayed.empty()) << "the observed stream was relayed to the ground station";
+}
+
 mavlink::Frame gcs_command(std::uint8_t target_system, std::uint8_t seq) {
   mavlink::CommandLong c;
   c.target_system = target_system;

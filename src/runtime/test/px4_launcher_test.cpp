@@ -87,6 +87,67 @@ TEST_F(FakePx4Build, IrisNeedsNoParameterFile) {
   EXPECT_EQ(launcher.instances()[0].env_file, "");
 }
 
+// PX4's rcS sources px4-rc.mavlink by name, so the shell finds it on PATH:
+// the fake PX4 does the same, with `mavlink` a function that echoes its arguments
+TEST_F(FakePx4Build, TheTelemetryInstanceGoesInThroughPx4sOwnMavlinkStartFile) {
+  fs::create_directories(root_ / "build" / "etc" / "init.d-posix");
+  std::ofstream(root_ / "build" / "etc" / "init.d-posix" / "px4-rc.mavlink") << "echo px4-own-links $px4_instance\n";
+  const fs::path px4 = root_ / "build" / "bin" / "px4";
+  std::ofstream(px4) << "#!/bin/sh\n"
+                        "px4_instance=$3\n"
+                        "mavlink() { echo \"mavlink $*\"; }\n"
+                        ". px4-rc.mavlink\n"
+                        "echo rc-done\n"
+                        "trap 'exit 0' TERM\n"
+                        "while true; do sleep 0.05; done\n";
+  fs::permissions(px4, fs::perms::owner_all);
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  o.telemetry_port = 45123;
+  Px4Launcher launcher(fleet_of(2, "iris"), o);
+  launcher.start();
+  for (const Px4Instance& p : launcher.instances())
+    for (int i = 0; i < 100 && read(p.log_path).find("rc-done") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  launcher.stop();
+  for (const Px4Instance& p : launcher.instances()) {
+    const std::string log = read(p.log_path);
+    const std::string u = std::to_string(17570 + p.instance);
+    EXPECT_NE(log.find("px4-own-links " + std::to_string(p.instance)), std::string::npos) << log;
+    EXPECT_NE(log.find("mavlink start -u " + u + " -o 45123 -r 20000 -m minimal"), std::string::npos) << log;
+    EXPECT_NE(log.find("mavlink stream -u " + u + " -s SYS_STATUS -r 1"), std::string::npos) << log;
+    EXPECT_LT(log.find("px4-own-links"), log.find("mavlink start")) << "PX4's own links come first: " << log;
+  }
+}
+
+TEST_F(FakePx4Build, WithoutATelemetryPortPx4sMavlinkStartFileIsUntouched) {
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  Px4Launcher launcher(fleet_of(1, "iris"), o);
+  launcher.start();
+  launcher.stop();
+  EXPECT_EQ(launcher.instances()[0].rc_dir, "");
+  EXPECT_FALSE(fs::exists(root_ / "out" / "uav" / "hilsim-rc"));
+}
+
+TEST_F(FakePx4Build, RefusesASystemIdPx4WillNotUse) {
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  const Scenario sc = parse_scenario(
+      "scenario: {name: t}\nvehicles:\n  - {name: uav, model: iris, sysid: 7, companion: none, link: {kind: "
+      "px4-sitl}}\n",
+      "one.yaml");
+  try {
+    Px4Launcher l(sc, o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle 'uav'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("MAV_SYS_ID 1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Px4Launcher, RefusesWhatCannotWork) {
   Px4LaunchOptions o;
   o.build_dir = "/nonexistent/px4_sitl_default";

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""The live view's vehicle list as a viewer sees it, for the autopilot tests.
+
+  vehicle_list.py poll PORT            GET /api/state once a second; one JSON
+                                       line per poll on stdout (until killed)
+  vehicle_list.py check FILE --mode M [--names a,b,...]
+                                       exit 1 unless every named row (default:
+                                       every row) showed,
+                                       at some poll, the vehicle armed in mode
+                                       M, a 3D fix and a battery level
+
+The rows' telemetry is what hilsim's router heard the autopilot say about
+itself (docs/web.md): for PX4 and ArduPilot SITL, the telemetry link their
+launchers add.
+"""
+import argparse
+import json
+import sys
+import time
+import urllib.request
+
+
+def poll(port):
+    url = "http://127.0.0.1:%d/api/state" % port
+    while True:
+        try:
+            with urllib.request.urlopen(url, timeout=2) as r:
+                d = json.load(r)
+            rows = [{"name": v["name"], "t": v.get("telemetry")} for v in d["vehicles"]]
+            print(json.dumps({"sim_s": d.get("sim_s"), "rows": rows}), flush=True)
+        except Exception as e:  # the server may not be up yet, or already gone
+            print("poll: %s" % e, file=sys.stderr, flush=True)
+        time.sleep(1)
+
+
+def check(path, mode, names):
+    polls = [json.loads(line) for line in open(path)]
+    if not names:
+        names = sorted({row["name"] for p in polls for row in p["rows"]})
+    if not names:
+        print("FAIL: %s: no poll of the vehicle list answered" % path)
+        return 1
+    seen = {n: set() for n in names}
+    for p in polls:
+        for row in p["rows"]:
+            if row["name"] not in seen:
+                continue
+            t = row["t"] or {}
+            if t.get("armed") and t.get("mode") == mode:
+                seen[row["name"]].add("armed in " + mode)
+            if t.get("gps_fix", -1) >= 3:
+                seen[row["name"]].add("3D fix")
+            if t.get("battery_pct", -1) > 0:
+                seen[row["name"]].add("battery")
+    want = {"armed in " + mode, "3D fix", "battery"}
+    for n in names:
+        print("vehicle list: %s: %s" % (n, ", ".join(sorted(seen[n])) or "no telemetry"))
+    missing = [n for n in names if seen[n] != want]
+    if missing:
+        print("FAIL: the vehicle list never showed %s armed in %s with a 3D fix and a battery level"
+              % (", ".join(missing), mode))
+        return 1
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("poll")
+    p.add_argument("port", type=int)
+    c = sub.add_parser("check")
+    c.add_argument("file")
+    c.add_argument("--mode", required=True)
+    c.add_argument("--names", default="")
+    a = ap.parse_args()
+    if a.cmd == "poll":
+        poll(a.port)
+        return 0
+    return check(a.file, a.mode, [n for n in a.names.split(",") if n])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
