@@ -38,3 +38,11 @@ add_custom_target(hilsim_web_page ALL DEPENDS ${out}/app.js)
 install(DIRECTORY ${out}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hilsim/web)
 # libFuzzer target, clang only: cmake --preset fuzz; and its CI smoke run (fuzz_smoke.control_api_fuzz)
 hilsim_fuzz(control_api_fuzz SOURCE fuzz/control_api_fuzz.cpp LIBRARY web CORPUS fuzz/corpus)
+
+# the page's level of detail in node (three.js without WebGL): which vehicles
+# are drawn detailed or simple as the camera moves, each slot's pose and colour
+if(HILSIM_BUILD_TESTS)
+  find_program(HILSIM_NODE node REQUIRED)
+  add_test(NAME web.fleet_level_of_detail COMMAND ${HILSIM_NODE} --no-warnings ${page}/test/fleet_lod_test.mjs)
+  set_tests_properties(web.fleet_level_of_detail PROPERTIES LABELS web TIMEOUT 60)
+endif()

@@ -19,9 +19,9 @@ const hilsim = (window.hilsim = { scene: null, state: null, frames: 0, ready: fa
 // on a software WebGL: SwiftShader or llvmpipe, as on a server without a GPU),
 // steps down while the view draws under 20 frames/s and back up above 45
 const QUALITY = {
-  high: { pixelRatio: Math.min(window.devicePixelRatio, 2), shadows: true, shadowMap: 2048, soft: true },
-  medium: { pixelRatio: 0.75, shadows: true, shadowMap: 1024, soft: false },
-  low: { pixelRatio: 0.5, shadows: false, shadowMap: 1024, soft: false },
+  high: { pixelRatio: Math.min(window.devicePixelRatio, 2), shadows: true, shadowMap: 2048, soft: true, anisotropy: 4 },
+  medium: { pixelRatio: 0.75, shadows: true, shadowMap: 1024, soft: false, anisotropy: 1 },
+  low: { pixelRatio: 0.5, shadows: false, shadowMap: 1024, soft: false, anisotropy: 1 },
 };
 const LEVELS = ['low', 'medium', 'high'];
 function softwareWebGL() {
@@ -52,6 +52,11 @@ function applyQuality() {
       if (sun.shadow.map) { sun.shadow.map.dispose(); sun.shadow.map = null; }
     }
   }
+  // anisotropic filtering costs a software WebGL as much as the rest of the ground
+  scene3.traverse((o) => {
+    const map = o.material && o.material.map;
+    if (map && map.anisotropy !== q.anisotropy) { map.anisotropy = q.anisotropy; map.needsUpdate = true; }
+  });
   Object.assign(quality, { level, pixelRatio: q.pixelRatio, shadows: q.shadows });
   if (typeof resize === 'function') resize();
 }
@@ -124,10 +129,11 @@ function onScene(msg) {
   readonly = !!msg.readonly;
   $('scenario').textContent = `${s.scenario} · ${s.vehicles.length} vehicle(s) · ${s.sync}`;
   sun = applyLighting(s.lighting, scene3, renderer);
-  applyQuality();
   sunDir = sun.position.clone().normalize();
   objects = buildWorld(s, scene3);
-  fleet = new Fleet(s, scene3);
+  applyQuality();  // shadows and texture filtering of what was just built
+  fleet = new Fleet(s, scene3, { lod: params.get('lod') !== 'off' });
+  hilsim.fleet = fleet.counts;
   const trailLimit = s.vehicles.length <= 20 ? 1500 : 0;
   s.vehicles.forEach((v, i) => {
     if (!trailLimit) return;
@@ -447,7 +453,7 @@ let lastT = performance.now();
 function frame(t) {
   const dt = Math.min(0.1, (t - lastT) / 1000);
   lastT = t;
-  if (fleet && hilsim.state) fleet.update(hilsim.state.vehicles, dt);
+  if (fleet && hilsim.state) fleet.update(hilsim.state.vehicles, dt, camera, renderer.domElement.height);
   for (let i = markers.length - 1; i >= 0; --i) {
     const age = (t - markers[i].born) / 1000;
     markers[i].m.material.opacity = Math.max(0, 0.8 - age / 10);
