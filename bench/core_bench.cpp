@@ -2,7 +2,11 @@
 // "board" (an emulated autopilot on the other side of loopback TCP, as the
 // paper measured at the Raspberry Pi's pins):
 //   L_sim = t_sns(k+1) - t_cs(k)   board-driven: actuator sent -> next sensor received
-//   T_sns = t_sns(k+1) - t_sns(k)  simulator-driven at a requested 4 ms period
+//   T_sns = t_sns(k+1) - t_sns(k)  simulator-driven at a requested 4 ms period, twice: when the
+//                                  board's thread read the message, and when the board's kernel
+//                                  received it (SO_TIMESTAMPNS: the bytes at the board's socket,
+//                                  as the paper's logic analyser saw them at the board's pins,
+//                                  without the emulated board thread's own scheduling)
 //   lockstep speed                 sim seconds per wall second, 1 vehicle, instant answers
 //   fleet capacity                 N vehicles in lockstep (sharded), aggregate real-time factor
 //   lockstep CPU                   the core's CPU per simulated second under a speed cap of 1 and 8
@@ -10,7 +14,12 @@
 //                                  every HIL_SENSOR at once (as PX4 SITL does): the PX4-less twin of
 //                                  scripts/bench_px4_cpu.sh
 //
-//   hilsim-bench-core [--seconds S] [--out DIR] [--spin-us US] [--spread] [--only lsim|tsns|lockstep|cpu]
+//   machine stalls                 what the machine takes from a thread that never sleeps: one
+//                                  busy loop per CPU at SCHED_FIFO (no system call) counts the
+//                                  gaps between its clock reads; a gap there is the hypervisor or
+//                                  an interrupt, and bounds what any T_sns can be on the machine
+//
+//   hilsim-bench-core [--seconds S] [--out DIR] [--spin-us US] [--spread] [--only lsim|tsns|lockstep|cpu|stalls]
 // With --out, writes board_<vehicle>.csv timing logs per case (for `hilsim report`).
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -68,6 +77,8 @@ class Boards {
   }
   // per-board samples in microseconds
   std::vector<double> latency_us, tsns_us;
+  std::vector<double> tsns_wire_us;  // from the kernel's receive stamps; pairs with both stamps only
+  std::size_t unstamped = 0;  // messages read together with a later one (one stamp per read)
   void write_csv(const std::string& dir) const {
     for (const auto& c : conns_) {
       const std::string path = dir + "/board_v" + std::to_string(c->sysid) + ".csv";
@@ -93,6 +104,7 @@ class Boards {
     TimeNs next_send = 0;
     std::uint8_t seq = 0;
     std::vector<TimeNs> t_sns, t_cs;  // per sensor message k: received; actuator sent after it
+    std::vector<TimeNs> t_wire;  // per sensor message k: the kernel's receive stamp (CLOCK_REALTIME), 0: none
   };
 
   void connect_all() {
@@ -109,7 +121,9 @@ class Boards {
       }
       int one = 1;
       setsockopt(c->fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+      setsockopt(c->fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
       c->t_sns.reserve(200000);
+      c->t_wire.reserve(200000);
       c->t_cs.reserve(200000);
     }
   }
@@ -145,16 +159,36 @@ class Boards {
       for (std::size_t i = 0; i < conns_.size(); ++i) {
         Conn& c = *conns_[i];
         if (fds[i].revents & POLLIN) {
-          const ssize_t n = recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
+          iovec iov{buf, sizeof buf};
+          alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+          msghdr msg{};
+          msg.msg_iov = &iov;
+          msg.msg_iovlen = 1;
+          msg.msg_control = control;
+          msg.msg_controllen = sizeof control;
+          const ssize_t n = recvmsg(c.fd, &msg, MSG_DONTWAIT);
           const TimeNs rx = io::monotonic_now_ns();
+          TimeNs wire = 0;  // the last segment's arrival: the stamp of this read's last message
+          for (cmsghdr* cm = CMSG_FIRSTHDR(&msg); cm; cm = CMSG_NXTHDR(&msg, cm))
+            if (cm->cmsg_level == SOL_SOCKET && cm->cmsg_type == SCM_TIMESTAMPNS) {
+              timespec ts{};
+              std::memcpy(&ts, CMSG_DATA(cm), sizeof ts);
+              wire = static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+            }
+          const std::size_t before = c.t_sns.size();
           if (n > 0)
             c.parser.feed(buf, static_cast<std::size_t>(n), [&](const mavlink::Frame& f) {
               mavlink::HilSensor s;
               if (!mavlink::unpack(f, s)) return;
               c.t_sns.push_back(rx);
+              c.t_wire.push_back(0);
               c.last_time_usec = s.time_usec;
               if (echoes()) send_actuator(c, s.time_usec);
             });
+          if (c.t_sns.size() > before) {
+            c.t_wire.back() = wire;
+            unstamped += c.t_sns.size() - before - 1;
+          }
         }
         // board-driven: the board's own timer sends the actuator, which triggers the step
         if (mode_ == BoardMode::kBoardDriven && now >= c.next_send && !c.t_sns.empty()) {
@@ -169,6 +203,9 @@ class Boards {
           latency_us.push_back(static_cast<double>(c->t_sns[k + 1] - c->t_cs[k]) / 1e3);
       for (std::size_t k = 1; k < c->t_sns.size(); ++k)
         tsns_us.push_back(static_cast<double>(c->t_sns[k] - c->t_sns[k - 1]) / 1e3);
+      for (std::size_t k = 1; k < c->t_wire.size(); ++k)
+        if (c->t_wire[k] > 0 && c->t_wire[k - 1] > 0)
+          tsns_wire_us.push_back(static_cast<double>(c->t_wire[k] - c->t_wire[k - 1]) / 1e3);
       close(c->fd);
     }
     cpu_s = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
@@ -207,8 +244,26 @@ void print_row(const char* label, int n, const std::vector<double>& xs_us, int s
   std::fflush(stdout);
 }
 
+// T_sns without the periods that a machine stall touched (more than 0.5 ms off the
+// requested period: the VM's gaps, see machine_stalls): std in ms and how many were left out
+void print_stall_free(const char* label, int n, const std::vector<double>& xs_us, int skip, double period_us) {
+  std::vector<double> v;
+  std::size_t out = 0;
+  for (std::size_t i = std::min<std::size_t>(xs_us.size(), static_cast<std::size_t>(skip)); i < xs_us.size(); ++i) {
+    if (std::abs(xs_us[i] - period_us) <= 500.0)
+      v.push_back(xs_us[i]);
+    else
+      ++out;
+  }
+  const Summary s = summarize(v);
+  std::printf("| %s, without %zu period(s) > 0.5 ms off | %d | %.4f | %.4f | %.4f | %.4f | %.4f | %zu |\n", label, out,
+              n, s.mean / 1e3, s.stddev / 1e3, s.p50 / 1e3, s.p99 / 1e3, s.max / 1e3, s.count);
+  std::fflush(stdout);
+}
+
 struct CaseResult {
-  std::vector<double> latency_us, tsns_us;
+  std::vector<double> latency_us, tsns_us, tsns_wire_us;
+  std::size_t unstamped = 0;
   double sim_s = 0, wall_s = 0;
   double core_cpu_s = 0;  // the process's CPU from start to stop, less the boards' thread
 };
@@ -230,6 +285,8 @@ CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mod
   r.core_cpu_s = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0 - boards.cpu_s;
   r.latency_us = boards.latency_us;
   r.tsns_us = boards.tsns_us;
+  r.tsns_wire_us = boards.tsns_wire_us;
+  r.unstamped = boards.unstamped;
   r.sim_s = ns_to_s(core.sessions()[0]->vehicle().time_ns());
   r.wall_s = core.wall_seconds();
   if (!out_dir.empty()) {
@@ -239,6 +296,58 @@ CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mod
     boards.write_csv(d);
   }
   return r;
+}
+
+// one busy loop per CPU for `seconds`: gaps over 0.1 / 0.5 / 1 ms and the largest. At
+// SCHED_FIFO it runs under the kernel's RT throttle (sched_rt_runtime_us: 50 ms of every
+// second taken back from a thread that never sleeps), so those gaps are not counted: it
+// pauses 100 ms at each second's turn of CLOCK_MONOTONIC's second and skips that window
+void machine_stalls(double seconds) {
+  const int cpus = static_cast<int>(std::thread::hardware_concurrency());
+  std::vector<std::thread> threads;
+  std::vector<std::string> rows(static_cast<std::size_t>(cpus));
+  for (int cpu = 0; cpu < cpus; ++cpu)
+    threads.emplace_back([cpu, seconds, &rows] {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu, &set);
+      pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+      sched_param sp{};
+      sp.sched_priority = 40;
+      const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+      const TimeNs t_end = io::monotonic_now_ns() + static_cast<TimeNs>(seconds * 1e9);
+      long g100 = 0, g500 = 0, g1000 = 0;
+      TimeNs worst = 0, busy = 0;
+      TimeNs last = io::monotonic_now_ns();
+      while (last < t_end) {
+        // sleep over the throttle's window (the last 100 ms of each wall second of the loop)
+        if (fifo && (last % kNsPerS) > 900 * kNsPerMs) {
+          const TimeNs wake = (last / kNsPerS + 1) * kNsPerS;
+          timespec ts{static_cast<time_t>(wake / kNsPerS), 0};
+          clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+          last = io::monotonic_now_ns();
+          continue;
+        }
+        const TimeNs t = io::monotonic_now_ns();
+        const TimeNs gap = t - last;
+        busy += gap;
+        if (gap > 100 * kNsPerUs) ++g100;
+        if (gap > 500 * kNsPerUs) ++g500;
+        if (gap > kNsPerMs) ++g1000;
+        worst = std::max(worst, gap);
+        last = t;
+      }
+      char line[200];
+      std::snprintf(line, sizeof line, "| %d (%s) | %.1f | %ld | %ld | %ld | %.3f |\n", cpu,
+                    fifo ? "SCHED_FIFO" : "normal", ns_to_s(busy), g100, g500, g1000, static_cast<double>(worst) / 1e6);
+      rows[static_cast<std::size_t>(cpu)] = line;
+    });
+  for (auto& t : threads) t.join();
+  std::printf(
+      "\n| machine stalls: CPU | busy-loop s | gaps > 0.1 ms | > 0.5 ms | > 1 ms | largest ms |\n"
+      "|---|---|---|---|---|---|\n");
+  for (const auto& r : rows) std::fputs(r.c_str(), stdout);
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -265,6 +374,10 @@ int main(int argc, char** argv) {
   }
   const auto want = [&](const char* part) { return only.empty() || only == part; };
   const int port = 61000;  // above the ephemeral port range
+  if (only == "stalls") {
+    machine_stalls(seconds);
+    return 0;
+  }
   std::printf("# hilsim framework-core timing (loopback TCP, emulated boards on one thread)\n\n");
   std::printf(
       "| measure | vehicles | mean ms | std ms | p50 ms | p99 ms | max ms | samples "
@@ -282,6 +395,12 @@ int main(int argc, char** argv) {
                                   "simulator_driven_" + std::to_string(n) + (ex == "sharded" ? "_sharded" : ""));
     print_row(ex == "sharded" ? "T_sns simulator-driven (4 ms), 2 shards" : "T_sns simulator-driven (4 ms)", n,
               r.tsns_us, 50);
+    const std::string wire =
+        std::string(ex == "sharded" ? "T_sns at the board's socket, 2 shards" : "T_sns at the board's socket") + " (" +
+        std::to_string(r.unstamped) + " read in pairs)";
+    print_row(wire.c_str(), n, r.tsns_wire_us, 50);
+    print_stall_free(ex == "sharded" ? "T_sns at the board's socket, 2 shards" : "T_sns at the board's socket", n,
+                     r.tsns_wire_us, 50, 4000.0);
   }
   std::printf(
       "\n| lockstep case | vehicles | sim s | wall s | real-time factor (per vehicle) |\n|---|---|---|---|---|\n");
