@@ -74,18 +74,15 @@ ArduPilotLauncher::ArduPilotLauncher(const Scenario& scenario, const ArduPilotLa
     files += "," + (fs::path(a.work_dir) / "hilsim.parm").string();
     const double cap = options.speed >= 0 ? options.speed : scenario.speed;
     const double speedup = cap > 0 ? cap : 1.0;
-    a.argv = {bin.string(),
-              "--model",
-              "JSON:" + v.link.host,
-              "-I",
-              std::to_string(v.instance),
-              "--speedup",
-              fixed(speedup, 3),
-              "--home",
+    a.argv = {bin.string(), "--model", "JSON:" + v.link.host, "-I", std::to_string(v.instance), "--speedup",
+              fixed(speedup, 3), "--home",
               fixed(scenario.origin.lat_deg, 7) + "," + fixed(scenario.origin.lon_deg, 7) + "," +
                   fixed(scenario.origin.alt_m, 2) + "," + fixed(v.pose.yaw_deg, 1),
-              "--defaults",
-              files};
+              "--defaults", files,
+              // SERIAL0 stays TCP 5760 + 10 N, but the boot does not wait for a
+              // ground station on it (SITL's default is tcp:0:wait): the fleet
+              // flies its scenario, and a GCS connects when it likes
+              "--serial0", "tcp:0"};
     if (options.telemetry_port > 0) {
       a.argv.push_back("--serial2");
       a.argv.push_back("udpclient:127.0.0.1:" + std::to_string(options.telemetry_port));

@@ -5,7 +5,9 @@
 //   working directory  OUT/<vehicle>/ (eeprom.bin, logs/, terrain)
 //   command            DIR/build/sitl/bin/arducopter (ardurover for a rover
 //                      preset) --model JSON:HOST -I N --speedup S
-//                      --home LAT,LON,ALT,YAW --defaults FILES
+//                      --home LAT,LON,ALT,YAW --defaults FILES --serial0 tcp:0
+//                      (SERIAL0 on TCP 5760 + 10 N without SITL's default
+//                      `wait`: it boots with no ground station connected)
 //   defaults           DIR/Tools/autotest/default_params/copter.parm (rover.parm),
 //                      then share/hilsim/scenarios/ardupilot/<model>.parm when
 //                      there is one (iris.parm: the X frame), then

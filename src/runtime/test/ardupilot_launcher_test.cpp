@@ -71,6 +71,7 @@ TEST_F(FakeArduPilot, StartsOneArduCopterPerVehicleWithItsInstanceSysidAndHomeAn
               std::string::npos)
         << log;
     EXPECT_NE(log.find("cwd " + a.work_dir), std::string::npos) << log;
+    EXPECT_NE(log.find("--serial0 tcp:0"), std::string::npos) << "boots without waiting for a GCS: " << log;
     // ArduPilot's copter defaults, then the iris's X frame, then the vehicle's own file
     EXPECT_NE(log.find("default_params/copter.parm,"), std::string::npos) << log;
     EXPECT_NE(log.find("ardupilot/iris.parm," + a.work_dir + "/hilsim.parm"), std::string::npos) << log;
