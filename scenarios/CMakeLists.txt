@@ -116,8 +116,11 @@ if(HILSIM_BUILD_TESTS AND TARGET hilsim)
   add_test(NAME ardupilot.fleet_of_three_launched_by_hilsim
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_mission_test.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR}/scenarios/iris_ardupilot_fleet3.yaml 3 2)
+  # no ground station: ArduCopter boots alone and the vehicle list shows it (SERIAL2 telemetry)
+  add_test(NAME ardupilot.boots_without_a_ground_station
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/ardupilot_no_gcs_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(ardupilot.copter_guided_takeoff_hold ardupilot.copter_mission_launched_by_hilsim
-                       ardupilot.fleet_of_three_launched_by_hilsim PROPERTIES
+                       ardupilot.fleet_of_three_launched_by_hilsim ardupilot.boots_without_a_ground_station PROPERTIES
     LABELS ardupilot TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK udp9002)
 endif()
 

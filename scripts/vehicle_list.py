@@ -3,11 +3,12 @@
 
   vehicle_list.py poll PORT            GET /api/state once a second; one JSON
                                        line per poll on stdout (until killed)
-  vehicle_list.py check FILE --mode M [--names a,b,...]
+  vehicle_list.py check FILE --mode M [--names a,b,...] [--disarmed]
                                        exit 1 unless every named row (default:
                                        every row) showed,
-                                       at some poll, the vehicle armed in mode
-                                       M, a 3D fix and a battery level
+                                       at some poll, the vehicle armed (with
+                                       --disarmed: disarmed) in mode M, a 3D
+                                       fix and a battery level
 
 The rows' telemetry is what hilsim's router heard the autopilot say about
 itself (docs/web.md): for PX4 and ArduPilot SITL, the telemetry link their
@@ -33,7 +34,8 @@ def poll(port):
         time.sleep(1)
 
 
-def check(path, mode, names):
+def check(path, mode, names, armed=True):
+    state = ("armed" if armed else "disarmed") + " in " + mode
     polls = [json.loads(line) for line in open(path)]
     if not names:
         names = sorted({row["name"] for p in polls for row in p["rows"]})
@@ -46,19 +48,19 @@ def check(path, mode, names):
             if row["name"] not in seen:
                 continue
             t = row["t"] or {}
-            if t.get("armed") and t.get("mode") == mode:
-                seen[row["name"]].add("armed in " + mode)
+            if "armed" in t and bool(t["armed"]) == armed and t.get("mode") == mode:
+                seen[row["name"]].add(state)
             if t.get("gps_fix", -1) >= 3:
                 seen[row["name"]].add("3D fix")
             if t.get("battery_pct", -1) > 0:
                 seen[row["name"]].add("battery")
-    want = {"armed in " + mode, "3D fix", "battery"}
+    want = {state, "3D fix", "battery"}
     for n in names:
         print("vehicle list: %s: %s" % (n, ", ".join(sorted(seen[n])) or "no telemetry"))
     missing = [n for n in names if seen[n] != want]
     if missing:
-        print("FAIL: the vehicle list never showed %s armed in %s with a 3D fix and a battery level"
-              % (", ".join(missing), mode))
+        print("FAIL: the vehicle list never showed %s %s with a 3D fix and a battery level"
+              % (", ".join(missing), state))
         return 1
     return 0
 
@@ -72,11 +74,12 @@ def main():
     c.add_argument("file")
     c.add_argument("--mode", required=True)
     c.add_argument("--names", default="")
+    c.add_argument("--disarmed", action="store_true")
     a = ap.parse_args()
     if a.cmd == "poll":
         poll(a.port)
         return 0
-    return check(a.file, a.mode, [n for n in a.names.split(",") if n])
+    return check(a.file, a.mode, [n for n in a.names.split(",") if n], armed=not a.disarmed)
 
 
 if __name__ == "__main__":
