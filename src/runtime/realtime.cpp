@@ -43,7 +43,7 @@ int priority_of(ThreadRole role) {
   return 1;
 }
 
-RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu) {
+RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu, bool fifo) {
   RealtimeResult r;
   pthread_setname_np(pthread_self(), name.substr(0, 15).c_str());
   if (!realtime) return r;
@@ -54,13 +54,15 @@ RealtimeResult configure_current_thread(ThreadRole role, const std::string& name
       warn_once("mlockall", errno);
   });
   r.locked = g_locked;
-  sched_param sp{};
-  sp.sched_priority = priority_of(role);
-  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  if (err == 0)
-    r.fifo = true;
-  else
-    warn_once("SCHED_FIFO", err);
+  if (fifo) {
+    sched_param sp{};
+    sp.sched_priority = priority_of(role);
+    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (err == 0)
+      r.fifo = true;
+    else
+      warn_once("SCHED_FIFO", err);
+  }
   if (cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);

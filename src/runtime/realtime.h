@@ -25,6 +25,11 @@ struct RealtimeResult {
 
 int priority_of(ThreadRole role);
 // cpu < 0: no affinity. Names the thread (pthread_setname_np, 15 chars).
-RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu = -1);
+// fifo false: memory lock and affinity only, normal scheduling -- for a thread
+// that never sleeps (busy polling): at SCHED_FIFO the kernel's RT throttle
+// (sched_rt_runtime_us: 950 ms of every 1000 by default) would stop it for
+// 50 ms each second, and it would starve the rest of its CPU until then
+RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu = -1,
+                                        bool fifo = true);
 
 }  // namespace hilsim::runtime

@@ -8,7 +8,8 @@
 //   --duration S       override the scenario's duration (sim seconds; 0 = until stopped)
 //   --tlog FILE        every frame the Data Router routed, in QGroundControl's .tlog format
 //   --no-realtime      don't try SCHED_FIFO / affinity / mlockall
-//   --busy-poll        event-driven shards spin instead of blocking (lowest latency, burns a core each)
+//   --busy-poll        event-driven shards spin instead of blocking (lowest latency, burns a core each;
+//                      at normal priority: a never-sleeping SCHED_FIFO thread meets the RT throttle)
 //   --quiet            no per-vehicle log lines
 //   --stats S          print the router's statistics every S seconds
 //   --observe SPEC     an observe-only router endpoint (vehicle list, tlog; core.h RunOptions::observe)

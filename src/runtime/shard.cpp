@@ -69,7 +69,9 @@ double Shard::mean_lateness_us() const {
 double Shard::max_lateness_us() const { return static_cast<double>(lateness_max_ns_.load()) / 1e3; }
 
 void Shard::run() {
-  configure_current_thread(ThreadRole::kSim, options_.name, options_.realtime, options_.cpu);
+  // a busy-polling shard never sleeps: normal scheduling (realtime.h says why)
+  const bool spins = !periodic_ && options_.busy_poll;
+  fifo_.store(configure_current_thread(ThreadRole::kSim, options_.name, options_.realtime, options_.cpu, !spins).fifo);
   if (periodic_) {
     run_periodic();
   } else if (options_.busy_poll) {

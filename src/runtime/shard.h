@@ -66,6 +66,8 @@ class Shard {
   std::uint64_t overruns() const { return overruns_.load(); }
   // event shards: sleeps taken because every session was held by its speed cap
   std::uint64_t quiet_sleeps() const { return quiet_sleeps_.load(std::memory_order_relaxed); }
+  // the thread runs at SCHED_FIFO (set once it started)
+  bool fifo() const { return fifo_.load(); }
 
  private:
   void run();
@@ -85,6 +87,7 @@ class Shard {
   std::atomic<std::int64_t> lateness_sum_ns_{0}, lateness_max_ns_{0};
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> quiet_sleeps_{0};
+  std::atomic<bool> fifo_{false};
 };
 
 }  // namespace hilsim::runtime

@@ -5,6 +5,8 @@
 #include "runtime/core.h"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <set>
 
@@ -71,6 +73,42 @@ TEST(ShardedExecutor, ThirtyLockstepVehiclesOnTwoShards) {
     EXPECT_LT(s.vehicle().truth().state.p_ned_m.z(), -0.5) << s.name() << " did not climb";
   }
   EXPECT_EQ(sysids.size(), static_cast<std::size_t>(kVehicles));
+}
+
+// --busy-poll: a shard that never sleeps must not be SCHED_FIFO (the kernel's
+// RT throttle would take 50 ms of every second from it); the same run without
+// busy polling is, where the process may use SCHED_FIFO
+TEST(ShardedExecutor, ABusyPollingShardRunsAtNormalPriority) {
+  const std::string yaml =
+      "scenario: {name: spin, duration_s: 0.2, seed: 8, executor: sharded, shards: 1}\n"
+      "ground_stations: []\n"
+      "vehicles:\n  - {name: v, model: x500, companion: none, link: {kind: px4-sitl, port: any, timeout_s: 0.5}}\n";
+  bool fifo[2] = {true, false};
+  for (bool busy : {true, false}) {
+    RunOptions opts;
+    opts.quiet = true;
+    opts.realtime = true;
+    opts.busy_poll = busy;
+    FrameworkCore core(parse_scenario(yaml, "spin.yaml"), opts);
+    Px4DoubleFleet px4(px4_fleet(core, 1));
+    core.start();
+    px4.start();
+    ASSERT_TRUE(wait_for([&] { return all_finished(core); }, 30));
+    core.stop();
+    px4.stop();
+    ASSERT_EQ(core.shards().size(), 1u);
+    fifo[busy ? 0 : 1] = core.shards()[0]->fifo();
+    EXPECT_EQ(core.sessions()[0]->stats().exchanges, 50u) << (busy ? "busy-polling" : "blocking");
+  }
+  EXPECT_FALSE(fifo[0]) << "a busy-polling shard ran at SCHED_FIFO";
+  sched_param sp{};
+  sp.sched_priority = 1;
+  const bool permitted = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+  if (permitted) {
+    EXPECT_TRUE(fifo[1]) << "the blocking shard should run at SCHED_FIFO here";
+  }
 }
 
 TEST(ShardedExecutor, SimulatorDrivenAndLockstepNeverShareAShard) {
