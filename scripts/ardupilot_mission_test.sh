@@ -14,41 +14,29 @@
 # needs HILSIM_ARDUPILOT_DIR (docs/autopilots/ardupilot.md); without it: exit 77 (ctest: skipped)
 set -u
 build=$(cd "$1" && pwd) scenario=$(realpath "$2") n=$3 speedup=${4:-1}
-src=$(cd "$(dirname "$0")/.." && pwd)
-ap=${HILSIM_ARDUPILOT_DIR:-}
-if [ -z "$ap" ]; then
-  echo "SKIP: HILSIM_ARDUPILOT_DIR is not set (an ArduPilot checkout with build/sitl/bin/arducopter; docs/autopilots/ardupilot.md)"
-  exit 77
-fi
-work=$(mktemp -d)
-core=
-cleanup() {
-  [ -n "$core" ] && kill -INT "$core" 2>/dev/null
-  wait 2>/dev/null
-  [ "${KEEP:-}" = 1 ] || rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/ardupilot_test_common.sh"
 cd "$work"
 ports= ids=
 for ((i = 0; i < n; ++i)); do ports+="${ports:+,}$((5760 + 10 * i))"; ids+="${ids:+,}$((i + 1))"; done
-web_port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+web_port=$(/usr/bin/python3 "$src/scripts/vehicle_list.py" free-port)
 "$build/apps/hilsim" run "$scenario" --ardupilot "$ap" --ardupilot-out "$work/ap" --speed "$speedup" --quiet \
   --web "127.0.0.1:$web_port" > core.txt 2> core.log &
 core=$!
 /usr/bin/python3 "$src/scripts/vehicle_list.py" poll "$web_port" > states.jsonl 2> poll.log &
 poller=$!
+pids+=("$core" "$poller")
 node "$src/tools/gcs/mission_gcs.js" --tcp "$ports" --vehicles "$ids" --side 12 --alt 8 --land land --tol 2.0 \
   --timeout 280 > gcs.jsonl 2> gcs.log &
 gcs=$!
 # a core that could not start (bad scenario, no ArduPilot) ends the test at once
 while kill -0 "$gcs" 2>/dev/null && kill -0 "$core" 2>/dev/null; do sleep 0.5; done
 if ! kill -0 "$core" 2>/dev/null; then
-  kill "$gcs" 2>/dev/null; wait "$core"; echo "FAIL: hilsim run ended early ($?)"; cat core.log; core=; exit 1
+  kill "$gcs" 2>/dev/null; wait "$core"; echo "FAIL: hilsim run ended early ($?)"; cat core.log; exit 1
 fi
 wait "$gcs"
 status=$?
 kill "$poller" 2>/dev/null
-kill -INT "$core"; wait "$core"; core_status=$?; core=
+kill -INT "$core"; wait "$core"; core_status=$?
 cat gcs.jsonl
 grep "ArduPilot -I" core.log
 sed -n '/vehicle /,$p' core.txt

@@ -8,29 +8,17 @@
 # needs HILSIM_ARDUPILOT_DIR (docs/autopilots/ardupilot.md); without it: exit 77 (ctest: skipped)
 set -u
 build=$(cd "$1" && pwd)
-src=$(cd "$(dirname "$0")/.." && pwd)
-ap=${HILSIM_ARDUPILOT_DIR:-}
-if [ -z "$ap" ]; then
-  echo "SKIP: HILSIM_ARDUPILOT_DIR is not set (an ArduPilot checkout with build/sitl/bin/arducopter; docs/autopilots/ardupilot.md)"
-  exit 77
-fi
-work=$(mktemp -d)
-poller=
-cleanup() {
-  [ -n "$poller" ] && kill "$poller" 2>/dev/null
-  wait 2>/dev/null
-  [ "${KEEP:-}" = 1 ] || rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/ardupilot_test_common.sh"
 cd "$work"
-web_port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+web_port=$(/usr/bin/python3 "$src/scripts/vehicle_list.py" free-port)
 /usr/bin/python3 "$src/scripts/vehicle_list.py" poll "$web_port" > states.jsonl 2> poll.log &
 poller=$!
+pids+=("$poller")
 # 60 s of sim time at 4x: ArduCopter's GPS and EKF settle in about 20
 "$build/apps/hilsim" run "$src/scenarios/iris_ardupilot_json.yaml" --ardupilot "$ap" --ardupilot-out "$work/ap" \
   --speed 4 --duration 60 --quiet --web "127.0.0.1:$web_port" > core.txt 2> core.log
 status=$?
-kill "$poller" 2>/dev/null; poller=
+kill "$poller" 2>/dev/null
 grep "ArduPilot -I" core.log
 [ $status -eq 0 ] || { echo "FAIL: hilsim run exited with $status"; tail -5 core.log; exit 1; }
 /usr/bin/python3 "$src/scripts/vehicle_list.py" check states.jsonl --mode STABILIZE --disarmed || {

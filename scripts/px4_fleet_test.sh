@@ -35,7 +35,7 @@ YAML
 node "$src/tools/gcs/mission_gcs.js" --port 14550 --vehicles 1,2,3 --side 12 --alt 8 --timeout 240 --land land \
   --reply all > gcs.jsonl 2> gcs.log &
 gcs=$!
-web_port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+web_port=$(/usr/bin/python3 "$src/scripts/vehicle_list.py" free-port)
 "$build/apps/hilsim" run fleet.yaml --px4 "$px4" --px4-out "$work/px4" --web "127.0.0.1:$web_port" > core.txt 2> core.log &
 core=$!
 /usr/bin/python3 "$src/scripts/vehicle_list.py" poll "$web_port" > states.jsonl 2> poll.log &

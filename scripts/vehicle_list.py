@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The live view's vehicle list as a viewer sees it, for the autopilot tests.
 
+  vehicle_list.py free-port            print a free TCP port on 127.0.0.1 (for --web)
   vehicle_list.py poll PORT            GET /api/state once a second; one JSON
                                        line per poll on stdout (until killed)
   vehicle_list.py check FILE --mode M [--names a,b,...] [--disarmed]
@@ -16,6 +17,7 @@ launchers add.
 """
 import argparse
 import json
+import socket
 import sys
 import time
 import urllib.request
@@ -68,6 +70,7 @@ def check(path, mode, names, armed=True):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("free-port")
     p = sub.add_parser("poll")
     p.add_argument("port", type=int)
     c = sub.add_parser("check")
@@ -76,6 +79,11 @@ def main():
     c.add_argument("--names", default="")
     c.add_argument("--disarmed", action="store_true")
     a = ap.parse_args()
+    if a.cmd == "free-port":
+        s = socket.socket()
+        s.bind(("127.0.0.1", 0))
+        print(s.getsockname()[1])
+        return 0
     if a.cmd == "poll":
         poll(a.port)
         return 0
