@@ -12,7 +12,8 @@
 //   lockstep CPU                   the core's CPU per simulated second under a speed cap of 1 and 8
 //                                  and uncapped, against a board that blocks in poll() and answers
 //                                  every HIL_SENSOR at once (as PX4 SITL does): the PX4-less twin of
-//                                  scripts/bench_px4_cpu.sh
+//                                  scripts/bench_px4_cpu.sh; with the board on the vehicle's CPU (as
+//                                  `hilsim run --px4` places PX4) and anywhere
 //
 //   machine stalls                 what the machine takes from a thread that never sleeps: one
 //                                  busy loop per CPU at SCHED_FIFO (no system call) counts the
@@ -68,8 +69,17 @@ class Boards {
     for (int i = 0; i < n; ++i)
       conns_.push_back(std::make_unique<Conn>(base_port + i, static_cast<std::uint8_t>(i + 1)));
   }
-  void start() {
-    thread_ = std::thread([this] { run(); });
+  // cpu >= 0: the boards' thread runs there only (with its vehicle's thread, RunOptions::colocate)
+  void start(int cpu = -1) {
+    thread_ = std::thread([this, cpu] {
+      if (cpu >= 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(cpu, &set);
+        pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+      }
+      run();
+    });
   }
   void stop() {
     stop_ = true;
@@ -269,15 +279,17 @@ struct CaseResult {
 };
 
 CaseResult run_case(int n, const char* sync, const char* executor, BoardMode mode, double seconds, int port,
-                    const std::string& out_dir, const std::string& name, double speed = 0) {
+                    const std::string& out_dir, const std::string& name, double speed = 0, bool colocate = false) {
   runtime::RunOptions opts;
   opts.quiet = true;
-  runtime::FrameworkCore core(
-      runtime::parse_scenario(scenario_yaml(n, sync, executor, port, seconds, speed), "bench.yaml"), opts);
+  const runtime::Scenario sc =
+      runtime::parse_scenario(scenario_yaml(n, sync, executor, port, seconds, speed), "bench.yaml");
+  if (colocate) opts.colocate = {sc.vehicles[0].name};
+  runtime::FrameworkCore core(sc, opts);
   Boards boards(n, port, mode, 4 * kNsPerMs);
   const double cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   core.start();
-  boards.start();
+  boards.start(colocate ? core.vehicle_cpu(sc.vehicles[0].name) : -1);
   core.wait();
   boards.stop();
   core.stop();
@@ -414,15 +426,17 @@ int main(int argc, char** argv) {
   std::printf(
       "\n| lockstep CPU, 1 vehicle, board answers at once | speed cap | real-time factor | core CPU %% of a core | "
       "core CPU %% per simulated second |\n|---|---|---|---|---|\n");
-  for (double speed : {1.0, 8.0, 0.0}) {
-    if (!want("cpu")) break;
-    const double sim_seconds = speed == 1.0 ? std::min(seconds, 20.0) : 60.0;
-    const CaseResult r =
-        run_case(1, "lockstep", "threads", BoardMode::kLockstepEchoBlocking, sim_seconds, port, "", "", speed);
-    const std::string cap = speed > 0 ? std::to_string(static_cast<int>(speed)) + "x" : std::string("none");
-    std::printf("| | %s | %.2f | %.2f | %.3f |\n", cap.c_str(), r.sim_s / r.wall_s, 100.0 * r.core_cpu_s / r.wall_s,
-                100.0 * r.core_cpu_s / r.sim_s);
-    std::fflush(stdout);
-  }
+  // the board on the vehicle's CPU (as `hilsim run --px4` puts PX4), then anywhere
+  for (bool colocate : {true, false})
+    for (double speed : {1.0, 8.0, 0.0}) {
+      if (!want("cpu")) break;
+      const double sim_seconds = speed == 1.0 ? std::min(seconds, 20.0) : 60.0;
+      const CaseResult r = run_case(1, "lockstep", "threads", BoardMode::kLockstepEchoBlocking, sim_seconds, port, "",
+                                    "", speed, colocate);
+      const std::string cap = speed > 0 ? std::to_string(static_cast<int>(speed)) + "x" : std::string("none");
+      std::printf("| %s | %s | %.2f | %.2f | %.3f |\n", colocate ? "one CPU" : "anywhere", cap.c_str(),
+                  r.sim_s / r.wall_s, 100.0 * r.core_cpu_s / r.wall_s, 100.0 * r.core_cpu_s / r.sim_s);
+      std::fflush(stdout);
+    }
   return 0;
 }

@@ -11,6 +11,9 @@
 # usage: HILSIM_PX4_BUILD=<px4_sitl_default build> [HILSIM_JMAVSIM=<jMAVSim/out/production>] \
 #          scripts/bench_px4_cpu.sh [--speeds "1 8 32"] [--window S] [--sims "hilsim jmavsim"] [--model iris]
 #          [--repeat N]
+# Simulators: hilsim (as users run it: `hilsim run --px4`, which puts PX4 and
+# the vehicle's thread on one CPU), hilsim-free (--no-colocate), jmavsim (as
+# PX4's docs run it), jmavsim-pinned (jMAVSim and PX4 on one CPU by taskset).
 # Writes out/bench/px4_cpu/<sim>_<speed>_<run>.json (one line each) and prints a
 # markdown table of the medians over the N runs (default 3), with the range. jMAVSim: build it with `ant create_run_jar copy_res` in a
 # PX4/jMAVSim checkout (with its jMAVlib submodule) and give out/production.
@@ -27,12 +30,12 @@ while [ $# -gt 0 ]; do
     --sims) sims=${2:?}; shift 2 ;;
     --model) model=${2:?}; shift 2 ;;
     --repeat) repeat=${2:?}; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "bench_px4_cpu.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [ -x "$PX4/bin/px4" ] || { echo "bench_px4_cpu.sh: no $PX4/bin/px4" >&2; exit 2; }
-case " $sims " in *" jmavsim "*)
+case " $sims " in *" jmavsim"*)
   [ -n "$JM" ] && [ -f "$JM/jmavsim_run.jar" ] || { echo "bench_px4_cpu.sh: set HILSIM_JMAVSIM to jMAVSim's out/production (or --sims hilsim)" >&2; exit 2; } ;;
 esac
 out=$src/out/bench/px4_cpu
@@ -41,34 +44,48 @@ cleanup() { pkill -KILL -f "$PX4/bin/px4 -d -i 0" 2>/dev/null; pkill -KILL -f jm
 trap 'cleanup; rm -rf "$scratch"' EXIT
 
 run_one() {  # sim speed run -> out/bench/px4_cpu/<sim>_<speed>_<run>.json
-  local sim=$1 speed=$2 run=$3 spid
+  local sim=$1 speed=$2 run=$3 spid ppid pin=
   scratch=$(mktemp -d)
   mkdir -p "$scratch/px4"; ln -s "$PX4/etc" "$scratch/px4/etc"
-  if [ "$sim" = hilsim ]; then
+  case "$sim" in *-pinned) pin="taskset -c $(( $(nproc) - 1 ))" ;; esac
+  case "$sim" in
+  hilsim|hilsim-free)
+    # as a user runs it: hilsim starts PX4 itself (--px4) and, in lockstep,
+    # puts it on the CPU of the vehicle's thread; hilsim-free: --no-colocate
     cat > "$scratch/s.yaml" <<YAML
-scenario: {name: cpu, sim_rate_hz: 250, sync: lockstep, speed: $speed, seed: 3, duration_s: 3600}
+scenario: {name: cpu, sim_rate_hz: 250, sync: lockstep, speed: $speed, seed: 3, duration_s: 36000}
 vehicles:
   - {name: v, model: $model, companion: none, link: {kind: px4-sitl}}
 ground_stations: []
 YAML
-    "$B/hilsim" run "$scratch/s.yaml" > "$scratch/sim.txt" 2> "$scratch/sim.log" &
+    local free=; [ "$sim" = hilsim-free ] && free=--no-colocate
+    "$B/hilsim" run "$scratch/s.yaml" --px4 "$PX4" --px4-out "$scratch/px4" $free > "$scratch/sim.txt" 2> "$scratch/sim.log" &
     spid=$!
-  else
-    HILSIM_JMAVSIM=$JM "$src/scripts/jmavsim_run.sh" "$speed" -XX:GCTimeRatio=20 > "$scratch/sim.log" 2>&1 &
+    for _ in $(seq 50); do
+      ppid=$(sed -n "s/^hilsim: PX4 -i 0 for 'v' (pid \([0-9]*\).*/\1/p" "$scratch/sim.log")
+      [ -n "$ppid" ] && break
+      sleep 0.2
+    done
+    ;;
+  jmavsim|jmavsim-pinned)
+    # jmavsim-pinned: jMAVSim and PX4 on one CPU by hand (taskset), as hilsim does
+    HILSIM_JMAVSIM=$JM $pin "$src/scripts/jmavsim_run.sh" "$speed" -XX:GCTimeRatio=20 > "$scratch/sim.log" 2>&1 &
     spid=$!
-  fi
-  sleep 1.5
-  (cd "$scratch/px4" && PX4_SIM_SPEED_FACTOR=$speed PX4_SYS_AUTOSTART=10016 PX4_SIM_MODEL=none_iris \
-     exec "$PX4/bin/px4" -d -i 0 "$PX4/etc" > px4.log 2>&1) &
-  local ppid=$!
+    sleep 1.5
+    (cd "$scratch/px4" && PX4_SIM_SPEED_FACTOR=$speed PX4_SYS_AUTOSTART=10016 PX4_SIM_MODEL=none_iris \
+       exec $pin "$PX4/bin/px4" -d -i 0 "$PX4/etc" > px4.log 2>&1) &
+    ppid=$!
+    ;;
+  *) echo "bench_px4_cpu.sh: unknown simulator '$sim' (hilsim, hilsim-free, jmavsim, jmavsim-pinned)" >&2; exit 2 ;;
+  esac
   node "$src/tools/gcs/takeoff_hold.js" --settle 15 --hold 30 --timeout 400 \
-    --cpu "sim=$spid,px4=$ppid" --cpu-window "$window" > "$scratch/hold.json" 2> "$scratch/hold.log"
+    --cpu "sim=$spid,px4=${ppid:-0}" --cpu-window "$window" > "$scratch/hold.json" 2> "$scratch/hold.log"
   local rc=$?
   kill -KILL "$ppid" 2>/dev/null; kill -INT "$spid" 2>/dev/null; sleep 0.5; kill -KILL "$spid" 2>/dev/null
   wait "$spid" "$ppid" 2>/dev/null
   if [ $rc -ne 0 ] || [ ! -s "$scratch/hold.json" ]; then
     echo "bench_px4_cpu.sh: $sim at speed $speed failed (rc $rc); logs:" >&2
-    tail -5 "$scratch/hold.log" "$scratch/sim.log" "$scratch/px4/px4.log" >&2
+    for f in "$scratch/hold.log" "$scratch/sim.log" "$scratch/px4/px4.log" "$scratch/px4/v/px4.log"; do echo "== $f"; tail -n 5 "$f"; done >&2
     echo '{}' > "$out/${sim}_${speed}_${run}.json"
   else
     cp "$scratch/hold.json" "$out/${sim}_${speed}_${run}.json"

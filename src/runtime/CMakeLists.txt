@@ -12,7 +12,7 @@ hilsim_tests(runtime
           test/core_test.cpp test/px4_double.cpp test/hitl_test.cpp test/ardupilot_test.cpp test/gcs_test.cpp
           test/sharded_test.cpp test/px4_launcher_test.cpp test/ardupilot_launcher_test.cpp test/world_core_test.cpp test/telemetry_board_test.cpp
           test/lockstep_clock_test.cpp test/autopilot_link_test.cpp test/ground_station_test.cpp
-          test/camera_mavlink_test.cpp test/fault_schedule_test.cpp
+          test/camera_mavlink_test.cpp test/fault_schedule_test.cpp test/run_command_test.cpp
   DEPS hilsim::runtime util PkgConfig::HILSIM_GST
   TIMEOUT 300)
 if(TARGET runtime_test)

@@ -60,6 +60,7 @@ ArduPilotLauncher::ArduPilotLauncher(const Scenario& scenario, const ArduPilotLa
                         (v.link.port == 0 ? std::string("'any'") : std::to_string(v.link.port)));
     ArduPilotInstance a;
     a.vehicle = v.name;
+    if (auto it = options.cpus.find(v.name); it != options.cpus.end()) a.cpu = it->second;
     a.instance = v.instance;
     a.sysid = v.sysid;
     if (a.sysid < 1 || a.sysid > 255)
@@ -111,6 +112,7 @@ void ArduPilotLauncher::start() {
     c.argv = a.argv;
     c.work_dir = a.work_dir;
     c.log_path = a.log_path;
+    c.cpu = a.cpu;
     a.pid = spawn_child(c);
   }
 }

@@ -22,6 +22,7 @@
 //                      SERIAL2_PROTOCOL 2, SR2_EXT_STAT 2 in hilsim.parm), an
 //                      observe-only endpoint of hilsim's router, for the
 //                      vehicle list (SERIAL2's TCP 5763+10N is then not served)
+//   CPU                pinned to its vehicle's CPU in the core when given one
 //   output             OUT/<vehicle>/arducopter.log
 // Instance N sends its servo packets to UDP 9002 + 10 N and serves its
 // MAVLink on TCP 5760 + 10 N (SERIAL0), so each vehicle's link port must be
@@ -32,6 +33,7 @@
 
 #include <sys/types.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,9 @@ struct ArduPilotLaunchOptions {
   std::string out_dir = "out/ardupilot";
   double speed = -1;  // ArduPilot's --speedup; < 0: the scenario's speed cap (1 when uncapped)
   int telemetry_port = 0;  // UDP port on 127.0.0.1 for SERIAL2; 0: none
+  // vehicle -> the CPU its ArduPilot runs on, its thread's CPU in the core
+  // (FrameworkCore::vehicle_cpu); a vehicle not named here runs anywhere
+  std::map<std::string, int> cpus;
 };
 
 struct ArduPilotInstance {
@@ -54,6 +59,7 @@ struct ArduPilotInstance {
   std::vector<std::string> argv;  // the whole command line
   int mavlink_tcp_port = 5760;  // SERIAL0, where a ground station connects
   pid_t pid = -1;  // while it runs; also its process group
+  int cpu = -1;  // the CPU it is pinned to; -1: none
 };
 
 class ArduPilotLauncher {

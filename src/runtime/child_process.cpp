@@ -1,6 +1,7 @@
 #include "runtime/child_process.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,6 +38,9 @@ pid_t spawn_child(const ChildSpec& spec) {
   if (log_fd < 0) throw std::runtime_error(spec.log_path + ": " + std::strerror(errno));
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   const char* work_dir = spec.work_dir.c_str();
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  if (spec.cpu >= 0) CPU_SET(spec.cpu, &cpus);
   const pid_t pid = fork();
   if (pid < 0) {
     const int err = errno;
@@ -53,6 +57,11 @@ pid_t spawn_child(const ChildSpec& spec) {
     dup2(log_fd, STDERR_FILENO);
     if (null_fd >= 0) dup2(null_fd, STDIN_FILENO);
     if (chdir(work_dir) != 0) _exit(126);
+    if (spec.cpu >= 0 && sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
+      static const char kMsg[] = "hilsim: cannot pin this process to its vehicle's CPU (sched_setaffinity)\n";
+      (void)!write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
+      _exit(125);
+    }
     execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }

@@ -21,6 +21,7 @@ struct ChildSpec {
   std::vector<std::pair<std::string, std::string>> env;  // added to (or replacing in) this process's environment
   std::string work_dir;  // must exist
   std::string log_path;  // stdout and stderr, truncated; stdin is /dev/null
+  int cpu = -1;  // >= 0: the child and all it starts run on this CPU only (set before exec); -1: inherited
 };
 
 // returns the child's pid, which is also its process group; throws

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -213,8 +214,19 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
       for (auto& g : *set)
         if (!g.empty()) groups.push_back(std::move(g));
   }
+  for (const std::string& name : options_.colocate)
+    if (session(name) == nullptr) throw ConfigError("colocate: no vehicle named '" + name + "' in the scenario");
+  const std::vector<int> cpus = allowed_cpus();
+  std::size_t colocated = 0;
   for (std::size_t i = 0; i < groups.size(); ++i) {
     ShardOptions o;
+    for (const VehicleSession* v : groups[i]) {
+      if (cpus.empty() ||
+          std::find(options_.colocate.begin(), options_.colocate.end(), v->name()) == options_.colocate.end())
+        continue;
+      if (o.cpu < 0) o.cpu = cpus[cpus.size() - 1 - colocated++ % cpus.size()];
+      vehicle_cpus_.emplace_back(v->name(), o.cpu);
+    }
     o.name =
         scenario_.executor == ExecutorKind::kThreads ? "sim-" + groups[i][0]->name() : "shard-" + std::to_string(i);
     o.realtime = realtime;
@@ -293,6 +305,12 @@ void sleep_until(TimeNs t_ns) {
 }
 
 }  // namespace
+
+int FrameworkCore::vehicle_cpu(const std::string& name) const {
+  for (const auto& [vehicle, cpu] : vehicle_cpus_)
+    if (vehicle == name) return cpu;
+  return -1;
+}
 
 VehicleSession* FrameworkCore::session(const std::string& name) const {
   for (const auto& s : sessions_)

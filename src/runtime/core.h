@@ -41,6 +41,14 @@ struct RunOptions {
   // --observe: endpoints whose MAVLink the router hears (vehicle list, tlog)
   // but never forwards or sends to (router::Link::observe_only)
   std::vector<std::string> observe;
+  // vehicles whose autopilot process the caller pins to the CPU the vehicle's
+  // thread gets here (vehicle_cpu()). In lockstep the two take turns and never
+  // run at once, so one CPU serves both, and each exchange wakes the other
+  // side on its own CPU instead of another one's (on this VM that cut the
+  // simulator's CPU per exchange by a third and PX4's by three quarters:
+  // docs/performance.md). The k-th such thread gets the k-th of the process's
+  // allowed CPUs, from the last down (CPU 0 takes most device interrupts).
+  std::vector<std::string> colocate;
 };
 
 class FrameworkCore {
@@ -65,6 +73,8 @@ class FrameworkCore {
   // the local port of the i-th --observe endpoint (the OS's pick for port 0)
   std::uint16_t observe_port(std::size_t i) const { return i < observe_ports_.size() ? observe_ports_[i] : 0; }
   VehicleSession* session(const std::string& name) const;
+  // the CPU a RunOptions::colocate vehicle's thread runs on; -1 for any other
+  int vehicle_cpu(const std::string& name) const;
   const Scenario& scenario() const { return scenario_; }
   double wall_seconds() const { return wall_s_; }
   // the in-process world (null without a `world:` section)
@@ -99,6 +109,7 @@ class FrameworkCore {
   std::unique_ptr<CameraService> cameras_;  // outlives the sessions (a lockstep step may wait on it)
   std::vector<std::unique_ptr<VehicleSession>> sessions_;
   std::vector<std::unique_ptr<Shard>> shards_;
+  std::vector<std::pair<std::string, int>> vehicle_cpus_;  // colocated vehicles and their CPU
   std::vector<std::uint16_t> endpoint_ports_;
   std::vector<std::uint16_t> observe_ports_;
   std::unique_ptr<TelemetryBoard> telemetry_;  // outlives gs_

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,7 @@ Px4Launcher::Px4Launcher(const Scenario& scenario, const Px4LaunchOptions& optio
     p.work_dir = (fs::path(options.out_dir) / v.name).string();
     p.log_path = (fs::path(p.work_dir) / "px4.log").string();
     const std::string model = fs::path(v.model).stem().string();
+    if (auto it = options.cpus.find(v.name); it != options.cpus.end()) p.cpu = it->second;
     p.env_file = find_data_file("scenarios", "px4/" + model + ".env");
     if (!p.env_file.empty()) read_px4_env_file(p.env_file);  // bad lines fail now, not in the child
     instances_.push_back(p);
@@ -94,6 +96,11 @@ void Px4Launcher::start() {
     ChildSpec c;
     c.env.emplace_back("PX4_SYS_AUTOSTART", options_.autostart);
     c.env.emplace_back("PX4_SIM_MODEL", options_.sim_model);
+    if (options_.speed_factor > 0) {
+      char speed[32];
+      std::snprintf(speed, sizeof speed, "%g", options_.speed_factor);
+      c.env.emplace_back("PX4_SIM_SPEED_FACTOR", speed);
+    }
     if (!p.env_file.empty())
       for (auto& kv : read_px4_env_file(p.env_file)) c.env.push_back(kv);
     if (options_.telemetry_port > 0) {
@@ -107,6 +114,7 @@ void Px4Launcher::start() {
     c.argv = {(build / "bin" / "px4").string(), "-d", "-i", std::to_string(p.instance), (build / "etc").string()};
     c.work_dir = p.work_dir;
     c.log_path = p.log_path;
+    c.cpu = p.cpu;
     p.pid = spawn_child(c);
   }
 }

@@ -9,6 +9,9 @@
 //                      (default none_iris), and the PX4_PARAM_<NAME> lines
 //                      of the preset's parameter file share/hilsim/scenarios/
 //                      px4/<model>.env when there is one (x500.env)
+//                      PX4_SIM_SPEED_FACTOR (the scenario's speed cap)
+//   CPU                pinned to its vehicle's CPU in the core when given one
+//                      (lockstep: the two take turns, FrameworkCore's colocate)
 //   output             OUT/<vehicle>/px4.log (stdout and stderr)
 //   telemetry          with a telemetry port P: one more PX4 MAVLink instance
 //                      (`mavlink start -u 17570+N -o P -m minimal`, plus
@@ -26,6 +29,7 @@
 
 #include <sys/types.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +43,10 @@ struct Px4LaunchOptions {
   std::string autostart = "10016";  // PX4_SYS_AUTOSTART
   std::string sim_model = "none_iris";  // PX4_SIM_MODEL
   int telemetry_port = 0;  // UDP port on 127.0.0.1 for the extra MAVLink instance; 0: none
+  double speed_factor = 0;  // PX4_SIM_SPEED_FACTOR (the scenario's speed cap); <= 0: not set
+  // vehicle -> the CPU its PX4 runs on, the CPU of its thread in the core
+  // (FrameworkCore::vehicle_cpu); a vehicle not named here runs anywhere
+  std::map<std::string, int> cpus;
 };
 
 // PX4 instance N's local UDP port for that instance (clear of PX4's own
@@ -51,6 +59,7 @@ struct Px4Instance {
   std::string work_dir, log_path, env_file;  // env_file empty: none for this model
   std::string rc_dir;  // the PATH entry with hilsim's px4-rc.mavlink; empty: no telemetry instance
   pid_t pid = -1;  // the px4 process while it runs; also its process group (the start script's shell and helpers)
+  int cpu = -1;  // the CPU it is pinned to; -1: none
 };
 
 class Px4Launcher {

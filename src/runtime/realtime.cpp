@@ -43,9 +43,27 @@ int priority_of(ThreadRole role) {
   return 1;
 }
 
+std::vector<int> allowed_cpus() {
+  std::vector<int> out;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return out;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) out.push_back(c);
+  return out;
+}
+
 RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu, bool fifo) {
   RealtimeResult r;
   pthread_setname_np(pthread_self(), name.substr(0, 15).c_str());
+  // affinity is no privilege and not only for timing: a lockstep vehicle
+  // shares its CPU with its autopilot process (RunOptions::colocate)
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    r.pinned = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+  }
   if (!realtime) return r;
   std::call_once(g_lock_once, [] {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
@@ -62,12 +80,6 @@ RealtimeResult configure_current_thread(ThreadRole role, const std::string& name
       r.fifo = true;
     else
       warn_once("SCHED_FIFO", err);
-  }
-  if (cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    r.pinned = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
   }
   return r;
 }

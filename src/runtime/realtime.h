@@ -12,6 +12,7 @@
 // Thread safety: call from the thread being configured; the warning is once per process.
 
 #include <string>
+#include <vector>
 
 namespace hilsim::runtime {
 
@@ -24,11 +25,15 @@ struct RealtimeResult {
 };
 
 int priority_of(ThreadRole role);
-// cpu < 0: no affinity. Names the thread (pthread_setname_np, 15 chars).
+// cpu < 0: no affinity; cpu >= 0 pins the thread there even without
+// `realtime`. Names the thread (pthread_setname_np, 15 chars).
 // fifo false: memory lock and affinity only, normal scheduling -- for a thread
 // that never sleeps (busy polling): at SCHED_FIFO the kernel's RT throttle
 // (sched_rt_runtime_us: 950 ms of every 1000 by default) would stop it for
 // 50 ms each second, and it would starve the rest of its CPU until then
+// the CPUs the calling thread may run on (sched_getaffinity), ascending; empty if unknown
+std::vector<int> allowed_cpus();
+
 RealtimeResult configure_current_thread(ThreadRole role, const std::string& name, bool realtime, int cpu = -1,
                                         bool fifo = true);
 

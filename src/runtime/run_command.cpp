@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <cstdio>
 #include <stdexcept>
@@ -33,6 +34,16 @@ double number(const std::string& flag, const std::string& v, double lo, double h
 
 }  // namespace
 
+std::vector<std::string> colocated_vehicles(const Scenario& scenario, bool px4, bool ardupilot) {
+  std::vector<std::string> out;
+  for (const VehicleConfig& v : scenario.vehicles) {
+    const bool launched =
+        (px4 && v.link.kind == LinkKind::kPx4SitlTcp) || (ardupilot && v.link.kind == LinkKind::kArduPilotJson);
+    if (launched && v.sync.value_or(scenario.sync) == SyncMode::kLockstep) out.push_back(v.name);
+  }
+  return out;
+}
+
 RunCommand parse_run_args(const std::vector<std::string>& args) {
   RunCommand c;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -51,6 +62,8 @@ RunCommand parse_run_args(const std::vector<std::string>& args) {
       c.options.tlog = value();
     else if (a == "--no-realtime")
       c.options.realtime = false;
+    else if (a == "--no-colocate")
+      c.colocate = false;
     else if (a == "--busy-poll")
       c.options.busy_poll = true;
     else if (a == "--quiet")
@@ -96,7 +109,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
         "usage: hilsim run SCENARIO.yaml [--timing-log DIR] [--speed X] [--duration S] [--tlog FILE]\n"
         "                  [--no-realtime] [--busy-poll] [--quiet] [--stats S] [--observe ENDPOINT]...\n"
         "                  [--px4 PX4_BUILD_DIR [--px4-out DIR]]\n"
-        "                  [--ardupilot ARDUPILOT_DIR [--ardupilot-out DIR]]\n"
+        "                  [--ardupilot ARDUPILOT_DIR [--ardupilot-out DIR]] [--no-colocate]\n"
         "                  [--web [ADDR:]PORT [--web-readonly] [--web-token TOKEN]]\n"
         "  --web PORT  serve the live 3D view and control API (loopback unless ADDR is given; docs/web.md)\n"
         "  --observe ENDPOINT  hear a vehicle's MAVLink there (e.g. udp-server:127.0.0.1:14601) for the vehicle\n"
@@ -110,7 +123,9 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
         "  --ardupilot DIR  start one unmodified ArduPilot SITL per ardupilot-json vehicle (DIR: an ArduPilot\n"
         "              checkout with build/sitl/bin/arducopter) with -I N, its SITL defaults, the preset's\n"
         "              share/hilsim/scenarios/ardupilot/MODEL.parm and SYSID_THISMAV; MAVLink on TCP 5760+10N;\n"
-        "              working directories under --ardupilot-out (default out/ardupilot); killed with the run");
+        "              working directories under --ardupilot-out (default out/ardupilot); killed with the run\n"
+        "  --no-colocate  a launched lockstep autopilot and its vehicle's thread otherwise share one CPU\n"
+        "              (they take turns: no cross-CPU wake-up per exchange; docs/performance.md)");
     return 0;
   }
   RunCommand cmd;
@@ -146,7 +161,11 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       ardupilot_tap = cmd.options.observe.size();
       cmd.options.observe.push_back("ardupilot-telemetry=udp-server:127.0.0.1:0");
     }
+    if (cmd.colocate) cmd.options.colocate = colocated_vehicles(sc, !cmd.px4_build.empty(), !cmd.ardupilot_dir.empty());
     FrameworkCore core(sc, cmd.options);
+    std::map<std::string, int> cpus;
+    for (const std::string& v : cmd.options.colocate)
+      if (core.vehicle_cpu(v) >= 0) cpus[v] = core.vehicle_cpu(v);
     std::fprintf(stderr, "hilsim: running '%s' (%zu vehicle(s), %s, %.0f Hz)%s\n", sc.name.c_str(), sc.vehicles.size(),
                  to_string(sc.sync), sc.sim_rate_hz,
                  cmd.options.duration_s.value_or(sc.duration_s) > 0 ? "" : " until stopped (Ctrl-C)");
@@ -156,6 +175,8 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       po.build_dir = cmd.px4_build;
       po.out_dir = cmd.px4_out;
       po.telemetry_port = core.observe_port(px4_tap);
+      po.speed_factor = cmd.options.speed.value_or(sc.speed);
+      po.cpus = cpus;
       px4 = std::make_unique<Px4Launcher>(sc, po);
     }
     std::unique_ptr<ArduPilotLauncher> ardupilot;
@@ -165,6 +186,7 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       ao.out_dir = cmd.ardupilot_out;
       if (cmd.options.speed) ao.speed = *cmd.options.speed;
       ao.telemetry_port = core.observe_port(ardupilot_tap);
+      ao.cpus = cpus;
       ardupilot = std::make_unique<ArduPilotLauncher>(sc, ao);
     }
     std::thread watcher([&] {
@@ -177,16 +199,19 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       // the core listens first; PX4 connects to it
       px4->start();
       for (const Px4Instance& p : px4->instances())
-        std::fprintf(stderr, "hilsim: PX4 -i %d for '%s' (pid %d%s), log %s\n", p.instance, p.vehicle.c_str(),
-                     static_cast<int>(p.pid), p.env_file.empty() ? "" : (", parameters " + p.env_file).c_str(),
-                     p.log_path.c_str());
+        std::fprintf(stderr, "hilsim: PX4 -i %d for '%s' (pid %d%s%s), log %s\n", p.instance, p.vehicle.c_str(),
+                     static_cast<int>(p.pid),
+                     p.cpu < 0 ? "" : (", on CPU " + std::to_string(p.cpu) + " with its vehicle").c_str(),
+                     p.env_file.empty() ? "" : (", parameters " + p.env_file).c_str(), p.log_path.c_str());
     }
     if (ardupilot) {
       ardupilot->start();
       for (const ArduPilotInstance& a : ardupilot->instances())
-        std::fprintf(stderr, "hilsim: ArduPilot -I %d for '%s' (pid %d, sysid %d, MAVLink tcp:127.0.0.1:%d), log %s\n",
-                     a.instance, a.vehicle.c_str(), static_cast<int>(a.pid), a.sysid, a.mavlink_tcp_port,
-                     a.log_path.c_str());
+        std::fprintf(stderr,
+                     "hilsim: ArduPilot -I %d for '%s' (pid %d%s, sysid %d, MAVLink tcp:127.0.0.1:%d), log %s\n",
+                     a.instance, a.vehicle.c_str(), static_cast<int>(a.pid),
+                     a.cpu < 0 ? "" : (", on CPU " + std::to_string(a.cpu) + " with its vehicle").c_str(), a.sysid,
+                     a.mavlink_tcp_port, a.log_path.c_str());
     }
     std::function<void()> stop_hooks;
     if (hooks.started) {

@@ -7,7 +7,7 @@
 //   --speed X          lockstep real-time factor cap (1 = real time, 0 = unlimited)
 //   --duration S       override the scenario's duration (sim seconds; 0 = until stopped)
 //   --tlog FILE        every frame the Data Router routed, in QGroundControl's .tlog format
-//   --no-realtime      don't try SCHED_FIFO / affinity / mlockall
+//   --no-realtime      don't try SCHED_FIFO / mlockall
 //   --busy-poll        event-driven shards spin instead of blocking (lowest latency, burns a core each;
 //                      at normal priority: a never-sleeping SCHED_FIFO thread meets the RT throttle)
 //   --quiet            no per-vehicle log lines
@@ -19,6 +19,8 @@
 //   --ardupilot DIR    start one unmodified ArduPilot SITL per ardupilot-json vehicle
 //                      (ardupilot_launcher.h), under --ardupilot-out (default out/ardupilot)
 //   --ardupilot-out DIR
+//   --no-colocate      with --px4/--ardupilot: leave each lockstep autopilot and its
+//                      vehicle's thread unpinned (by default they share one CPU: RunOptions::colocate)
 //   --web [ADDR:]PORT  serve the live view (src/web, added by the hilsim program through RunHooks)
 //   --web-readonly     the view's control API refuses commands
 //   --web-token T      control needs T (beyond loopback a random one is made anyway)
@@ -39,6 +41,7 @@ struct RunCommand {
   std::string px4_out = "out/px4";  // --px4-out
   std::string ardupilot_dir;  // --ardupilot: launch ArduPilot SITL instances
   std::string ardupilot_out = "out/ardupilot";  // --ardupilot-out
+  bool colocate = true;  // --no-colocate turns it off
   std::string web;  // --web ADDR:PORT (empty: no view)
   bool web_readonly = false;
   std::string web_token;
@@ -50,6 +53,11 @@ struct RunCommand {
 struct RunHooks {
   std::function<std::function<void()>(FrameworkCore&, const RunCommand&)> started;
 };
+
+// the vehicles whose autopilot this run launches (px4-sitl with --px4,
+// ardupilot-json with --ardupilot) and that run in lockstep: each shares a
+// CPU with its autopilot (RunOptions::colocate)
+std::vector<std::string> colocated_vehicles(const Scenario& scenario, bool px4, bool ardupilot);
 
 // throws std::invalid_argument naming the bad argument
 RunCommand parse_run_args(const std::vector<std::string>& args);

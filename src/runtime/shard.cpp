@@ -18,8 +18,9 @@ void sleep_until_ns(TimeNs t_ns) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
-// shorter quiet spans are not worth a sleep; longer ones are slept in pieces (stop requests)
-constexpr TimeNs kMinQuietSleepNs = 20 * kNsPerUs;
+// shorter quiet spans are not slept (the session runs that far ahead of its
+// cap: the answer is read at once); longer ones are slept in pieces (stop requests)
+constexpr TimeNs kMinQuietSleepNs = VehicleSession::kPaceAheadNs;
 constexpr TimeNs kMaxQuietSleepNs = 50 * kNsPerMs;
 // how long a stopping shard waits for its links to take what they still queue
 constexpr TimeNs kStopDrainNs = 100 * kNsPerMs;
@@ -72,6 +73,7 @@ void Shard::run() {
   // a busy-polling shard never sleeps: normal scheduling (realtime.h says why)
   const bool spins = !periodic_ && options_.busy_poll;
   fifo_.store(configure_current_thread(ThreadRole::kSim, options_.name, options_.realtime, options_.cpu, !spins).fifo);
+  if (const std::vector<int> cpus = allowed_cpus(); cpus.size() == 1) pinned_cpu_.store(cpus[0]);
   if (periodic_) {
     run_periodic();
   } else if (options_.busy_poll) {

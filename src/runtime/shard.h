@@ -68,6 +68,9 @@ class Shard {
   std::uint64_t quiet_sleeps() const { return quiet_sleeps_.load(std::memory_order_relaxed); }
   // the thread runs at SCHED_FIFO (set once it started)
   bool fifo() const { return fifo_.load(); }
+  // the one CPU the thread may run on, read back from the kernel once it
+  // started (ShardOptions::cpu); -1 when it may run on several
+  int pinned_cpu() const { return pinned_cpu_.load(); }
 
  private:
   void run();
@@ -88,6 +91,7 @@ class Shard {
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> quiet_sleeps_{0};
   std::atomic<bool> fifo_{false};
+  std::atomic<int> pinned_cpu_{-1};
 };
 
 }  // namespace hilsim::runtime

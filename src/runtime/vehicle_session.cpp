@@ -300,7 +300,7 @@ void VehicleSession::step_or_hold() {
   if (speed > 0) {
     // real-time factor cap: do not run ahead of wall time * speed
     const TimeNs due = lockstep_.due_ns(speed);
-    if (due > now_ns() + 20 * kNsPerUs) {
+    if (due > now_ns() + kPaceAheadNs) {
       paced_waiting_ = true;
       reactor_->arm_timer_at(paced_timer_, due);
       return;

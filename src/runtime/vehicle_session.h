@@ -121,6 +121,11 @@ class VehicleSession final : private AutopilotLinkListener {
   // are all quiet sleeps to that time and then reads what came, instead of
   // waking once for the autopilot's answer and again for the pacing timer.
   TimeNs quiet_until_ns() const;
+  // lockstep under a speed cap may run this far (wall time) ahead of the cap
+  // before it waits: at high speed factors one wake-up then serves several
+  // exchanges (up to 2 at 8x, 8 at 32x) instead of one each. The cap holds over any
+  // window longer than this; a ground station cannot tell a millisecond.
+  static constexpr TimeNs kPaceAheadNs = kNsPerMs;
 
   const std::string& name() const { return config_.name; }
   const VehicleConfig& config() const { return config_; }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/config.h"
+#include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -27,7 +28,7 @@ class FakeArduPilot : public ::testing::Test {
     std::ofstream(root_ / "ap" / "Tools" / "autotest" / "default_params" / "copter.parm") << "FRAME_TYPE 0\n";
     const fs::path bin = root_ / "ap" / "build" / "sitl" / "bin" / "arducopter";
     std::ofstream(bin) << "#!/bin/sh\n"
-                          "echo \"args $*\"\necho \"cwd $(pwd)\"\n"
+                          "echo \"args $*\"\ngrep Cpus_allowed_list /proc/self/status\necho \"cwd $(pwd)\"\n"
                           "trap '' TERM\n"
                           "while true; do sleep 0.05; done\n";
     fs::permissions(bin, fs::perms::owner_all);
@@ -80,6 +81,29 @@ TEST_F(FakeArduPilot, StartsOneArduCopterPerVehicleWithItsInstanceSysidAndHomeAn
     EXPECT_EQ(a.mavlink_tcp_port, 5760 + 10 * a.instance);
   }
   EXPECT_EQ(launcher.instances()[2].sysid, 3);
+}
+
+// in lockstep ArduPilot and its vehicle's thread take turns: the one given a
+// CPU runs there (and whatever it starts), the other where this process may
+TEST_F(FakeArduPilot, AnArduPilotGivenItsVehiclesCpuRunsThere) {
+  const std::vector<int> cpus = allowed_cpus();
+  ASSERT_FALSE(cpus.empty());
+  o_.cpus = {{"copter2", cpus.front()}};
+  ArduPilotLauncher launcher(copters(2), o_);
+  launcher.start();
+  for (const ArduPilotInstance& a : launcher.instances())
+    for (int i = 0; i < 100 && read(a.log_path).find("cwd") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  launcher.stop();
+  EXPECT_EQ(launcher.instances()[0].cpu, -1);
+  const std::string pinned = read(launcher.instances()[1].log_path);
+  EXPECT_NE(pinned.find("Cpus_allowed_list:\t" + std::to_string(cpus.front()) + "\n"), std::string::npos) << pinned;
+  std::string all;
+  for (int c : cpus) all += (all.empty() ? "" : ",") + std::to_string(c);
+  if (cpus.size() > 1 && cpus.back() - cpus.front() + 1 == static_cast<int>(cpus.size()))
+    all = std::to_string(cpus.front()) + "-" + std::to_string(cpus.back());
+  const std::string free = read(launcher.instances()[0].log_path);
+  EXPECT_NE(free.find("Cpus_allowed_list:\t" + all + "\n"), std::string::npos) << free;
 }
 
 TEST_F(FakeArduPilot, WithATelemetryPortSerial2SendsMavlinkThere) {

@@ -15,6 +15,7 @@
 #include "mavlink/encoder.h"
 #include "mavlink/messages.h"
 #include "px4_double.h"
+#include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -105,6 +106,39 @@ TEST(FrameworkCore, SpeedCappedLockstepSleepsToEachMarkAndKeepsTheCap) {
   // (about 490 of 500 here; half leaves room for a sanitizer build's slowness)
   ASSERT_EQ(r.core->shards().size(), 1u);
   EXPECT_GT(r.core->shards()[0]->quiet_sleeps(), 250u);
+}
+
+// RunOptions::colocate: each named vehicle's thread gets a CPU of its own
+// choosing (the last allowed first), for the launcher to put its autopilot on
+TEST(FrameworkCore, ColocatedVehiclesRunOnTheCpuTheyReport) {
+  const std::vector<int> cpus = allowed_cpus();
+  ASSERT_FALSE(cpus.empty());
+  RunOptions opts;
+  opts.quiet = true;
+  opts.colocate = {"v1", "v3"};
+  FrameworkCore core(parse_scenario(fleet_yaml(3, 0.5), "test.yaml"), opts);
+  EXPECT_EQ(core.vehicle_cpu("v1"), cpus.back());
+  EXPECT_EQ(core.vehicle_cpu("v3"), cpus[cpus.size() > 1 ? cpus.size() - 2 : 0]);
+  EXPECT_EQ(core.vehicle_cpu("v2"), -1);
+  core.start();
+  ASSERT_EQ(core.shards().size(), 3u);
+  for (const auto& shard : core.shards()) {
+    ASSERT_TRUE(wait_for([&] { return shard->pinned_cpu() >= 0 || shard->sessions()[0]->name() == "v2"; }, 10));
+    const std::string& name = shard->sessions()[0]->name();
+    if (name != "v2") {
+      EXPECT_EQ(shard->pinned_cpu(), core.vehicle_cpu(name)) << name;
+    }
+  }
+  core.request_stop();
+  core.stop();
+  // a name the scenario lacks is refused by name
+  opts.colocate = {"v9"};
+  try {
+    FrameworkCore bad(parse_scenario(fleet_yaml(1, 0.5), "test.yaml"), opts);
+    FAIL() << "an unknown vehicle was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'v9'"), std::string::npos) << e.what();
+  }
 }
 
 // spread_ticks: simulator-driven vehicle k of n ticks at k/n of its period;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/config.h"
+#include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 namespace {
@@ -29,6 +30,8 @@ class FakePx4Build : public ::testing::Test {
         << "#!/bin/sh\n"
            "echo \"args $*\"\necho \"cwd $(pwd)\"\n"
            "echo \"autostart $PX4_SYS_AUTOSTART model $PX4_SIM_MODEL fac ${PX4_PARAM_THR_MDL_FAC:-none}\"\n"
+           "echo \"speed ${PX4_SIM_SPEED_FACTOR:-unset}\"\n"
+           "grep Cpus_allowed_list /proc/self/status\n"
            "[ -L etc ] && echo etc-linked\n"
            "trap 'echo terminated; exit 0' TERM\n"
            "while true; do sleep 0.05; done\n";
@@ -77,6 +80,37 @@ TEST_F(FakePx4Build, StartsOnePx4PerVehicleAndStopsThemAll) {
     EXPECT_NE(log.find("terminated"), std::string::npos) << "not stopped with SIGTERM: " << log;
   }
   EXPECT_NE(launcher.instances()[2].work_dir.find("uav3"), std::string::npos);
+}
+
+// in lockstep PX4 and its vehicle's thread take turns: the launcher puts each
+// PX4 (and all it starts) on the CPU the core gave that vehicle, and tells it
+// the scenario's speed factor
+TEST_F(FakePx4Build, EachPx4RunsOnItsVehiclesCpuAtTheScenariosSpeed) {
+  const std::vector<int> cpus = allowed_cpus();
+  ASSERT_FALSE(cpus.empty());
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  o.speed_factor = 8;
+  o.cpus = {{"uav1", cpus.back()}};  // uav2 not co-located
+  Px4Launcher launcher(fleet_of(2, "iris"), o);
+  ASSERT_EQ(launcher.instances()[0].cpu, cpus.back());
+  ASSERT_EQ(launcher.instances()[1].cpu, -1);
+  launcher.start();
+  for (const Px4Instance& p : launcher.instances())
+    for (int i = 0; i < 100 && read(p.log_path).find("Cpus_allowed_list") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  launcher.stop();
+  const std::string pinned = read(launcher.instances()[0].log_path);
+  const std::string free = read(launcher.instances()[1].log_path);
+  EXPECT_NE(pinned.find("Cpus_allowed_list:\t" + std::to_string(cpus.back()) + "\n"), std::string::npos) << pinned;
+  EXPECT_NE(pinned.find("speed 8\n"), std::string::npos) << pinned;
+  // the other runs wherever this process may
+  std::ifstream self("/proc/self/status");
+  std::string line, mine;
+  while (std::getline(self, line))
+    if (line.rfind("Cpus_allowed_list", 0) == 0) mine = line;
+  EXPECT_NE(free.find(mine + "\n"), std::string::npos) << free;
 }
 
 TEST_F(FakePx4Build, IrisNeedsNoParameterFile) {

@@ -1,0 +1,32 @@
+#include "runtime/run_command.h"
+
+#include <gtest/gtest.h>
+
+namespace hilsim::runtime {
+namespace {
+
+// which vehicles share a CPU with the autopilot the run launches: only those
+// it launches, and only in lockstep (where the two take turns)
+TEST(RunCommand, ColocatesTheLaunchedLockstepAutopilotsOnly) {
+  const Scenario sc = parse_scenario(
+      "scenario: {name: t, sync: lockstep}\n"
+      "vehicles:\n"
+      "  - {name: px4, model: iris, companion: none, link: {kind: px4-sitl}}\n"
+      "  - {name: px4_driven, model: iris, companion: none, sync: simulator-driven, link: {kind: px4-sitl, port: "
+      "4561}}\n"
+      "  - {name: copter, model: iris, companion: none, link: {kind: ardupilot-json}}\n"
+      "  - {name: engine, model: iris, companion: none, link: {kind: none}}\n",
+      "t.yaml");
+  EXPECT_EQ(colocated_vehicles(sc, true, false), std::vector<std::string>{"px4"});
+  EXPECT_EQ(colocated_vehicles(sc, false, true), std::vector<std::string>{"copter"});
+  EXPECT_EQ(colocated_vehicles(sc, true, true), (std::vector<std::string>{"px4", "copter"}));
+  EXPECT_TRUE(colocated_vehicles(sc, false, false).empty());
+}
+
+TEST(RunCommand, NoColocateTurnsItOff) {
+  EXPECT_TRUE(parse_run_args({"s.yaml", "--px4", "/b"}).colocate);
+  EXPECT_FALSE(parse_run_args({"s.yaml", "--px4", "/b", "--no-colocate"}).colocate);
+}
+
+}  // namespace
+}  // namespace hilsim::runtime
