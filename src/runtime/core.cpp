@@ -140,6 +140,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         }
       }
       const sim::WorldQuery* query = view ? static_cast<const sim::WorldQuery*>(view.get()) : remote.get();
+      vo.on_finished = [this] { wake_waiter(); };
       sessions_.push_back(std::make_unique<VehicleSession>(vc, make_vehicle(scenario_, vc, query), vo));
       if (remote)
         sessions_.back()->attach_remote_world(
@@ -226,6 +227,7 @@ FrameworkCore::FrameworkCore(const Scenario& scenario, const RunOptions& options
         continue;
       if (o.cpu < 0) o.cpu = cpus[cpus.size() - 1 - colocated++ % cpus.size()];
       vehicle_cpus_.emplace_back(v->name(), o.cpu);
+      o.colocated = true;
     }
     o.name =
         scenario_.executor == ExecutorKind::kThreads ? "sim-" + groups[i][0]->name() : "shard-" + std::to_string(i);
@@ -362,9 +364,14 @@ void FrameworkCore::start() {
     const bool realtime = options_.realtime.value_or(scenario_.realtime);
     log_thread_ = std::thread([this, realtime] {
       configure_current_thread(ThreadRole::kLog, "hilsim-log", realtime);
-      for (int pass = 1; !log_stop_.load(std::memory_order_acquire); ++pass) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (pass % 5 == 0) pump_logs();
+      // four times a second; stop() wakes it at once
+      std::unique_lock<std::mutex> lock(wait_mutex_);
+      while (!log_stop_.load(std::memory_order_acquire)) {
+        wait_cv_.wait_for(lock, std::chrono::milliseconds(250));
+        if (log_stop_.load(std::memory_order_acquire)) break;
+        lock.unlock();
+        pump_logs();
+        lock.lock();
       }
     });
   }
@@ -417,16 +424,36 @@ void FrameworkCore::drain_collision_events() {
   }
 }
 
-void FrameworkCore::wait() {
+void FrameworkCore::request_stop() {
+  stop_requested_.store(true);
+  wake_waiter();
+}
+
+void FrameworkCore::wake_waiter() {
+  {
+    std::lock_guard<std::mutex> lock(wait_mutex_);
+    ++wake_seq_;
+  }
+  wait_cv_.notify_all();
+}
+
+void FrameworkCore::wait(const std::function<void()>& on_pass) {
   const bool timed = options_.duration_s.value_or(scenario_.duration_s) > 0;
+  std::unique_lock<std::mutex> lock(wait_mutex_);
+  std::uint64_t seen = wake_seq_;
   while (!stop_requested()) {
+    lock.unlock();
     drain_collision_events();
-    if (timed) {
-      bool all = true;
-      for (auto& s : shards_) all = all && s->all_finished();
-      if (all) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // prints and the end check; nothing here is timed
+    if (on_pass) on_pass();
+    bool all = timed;
+    for (auto& s : shards_) all = all && s->all_finished();
+    lock.lock();
+    if (all) break;
+    // woken when a vehicle finishes or a stop is asked for; otherwise four
+    // times a second for the collision prints (on a real-time run this
+    // thread's wake-ups were a twentieth of the simulator's CPU at 20 a second)
+    wait_cv_.wait_for(lock, std::chrono::milliseconds(250), [&] { return wake_seq_ != seen || stop_requested(); });
+    seen = wake_seq_;
   }
 }
 
@@ -441,6 +468,7 @@ void FrameworkCore::stop() {
   gs_->request_stop();
   gs_->join();
   log_stop_.store(true, std::memory_order_release);
+  wake_waiter();
   if (log_thread_.joinable()) log_thread_.join();  // the rest is written below, on this thread
   wall_s_ = ns_to_s(io::monotonic_now_ns() - t_start_ns_);
   run_cpu_s_ = process_cpu_s() - cpu_at_start_s_;

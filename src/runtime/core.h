@@ -14,8 +14,11 @@
 // request_stop may also be called from a signal-watching thread.
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -58,9 +61,10 @@ class FrameworkCore {
   ~FrameworkCore();
 
   void start();
-  // until every vehicle reached the duration (if set) or request_stop()
-  void wait();
-  void request_stop() { stop_requested_.store(true); }
+  // until every vehicle reached the duration (if set) or request_stop();
+  // on_pass, if given, runs on this thread at every wake-up (4 times a second or more)
+  void wait(const std::function<void()>& on_pass = {});
+  void request_stop();  // also wakes wait()
   bool stop_requested() const { return stop_requested_.load(); }
   void stop();
 
@@ -82,7 +86,7 @@ class FrameworkCore {
   // the same, for the one thread that drives the driven objects (the web view)
   world::World* mutable_world() { return world_.get(); }
   const CameraService* cameras() const { return cameras_.get(); }
-  // log the vehicles' collision events (wait() does this every 50 ms)
+  // log the vehicles' collision events (wait() does this four times a second)
   void drain_collision_events();
   // what the router hears each vehicle say (armed, mode, battery, GPS, texts), in session order
   TelemetryBoard& telemetry() { return *telemetry_; }
@@ -125,6 +129,12 @@ class FrameworkCore {
   std::vector<LogStreams> log_streams_;  // per session (empty without --timing-log)
   std::thread log_thread_;  // streams them (pump_logs) until log_stop_
   std::atomic<bool> log_stop_{false};
+  // wait() and the log thread sleep on this; wake_waiter() rouses them (a
+  // vehicle finished, a stop asked for) -- no polling at a fixed rate
+  void wake_waiter();
+  std::mutex wait_mutex_;
+  std::condition_variable wait_cv_;
+  std::uint64_t wake_seq_ = 0;  // guarded by wait_mutex_
   double build_s_ = 0;  // the constructor: vehicles built, links bound (start-up time)
   double cpu_at_start_s_ = 0, run_cpu_s_ = 0;  // the process's CPU, from start() to stop()
 };

@@ -52,7 +52,7 @@ void GroundStation::start() {
     // posts made before the thread ran (the bell may have rung unheard)
     pass();
     while (!stop_.load(std::memory_order_acquire)) {
-      reactor_.run_once(100);
+      reactor_.run_once(-1);  // request_stop() wakes it: no timeout to poll at
       // frames the endpoints just routed to vehicles: wake their shards
       wake_shards();
     }

@@ -1,5 +1,6 @@
 #include "runtime/px4_launcher.h"
 
+#include <sched.h>
 #include <signal.h>
 
 #include <cctype>
@@ -7,10 +8,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "common/config.h"
 #include "common/data_dirs.h"
 #include "runtime/child_process.h"
+#include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 
@@ -36,6 +40,10 @@ std::vector<std::pair<std::string, std::string>> read_px4_env_file(const std::st
   return out;
 }
 
+constexpr const char* kPx4TelemetryStreamsOff[] = {
+    "ALTITUDE",    "ATTITUDE", "EXTENDED_SYS_STATE", "GLOBAL_POSITION_INT", "HOME_POSITION", "NAMED_VALUE_FLOAT",
+    "RC_CHANNELS", "VFR_HUD",  "LINK_NODE_STATUS"};
+
 void write_telemetry_rc(const std::string& path, const std::string& px4_rc, int local_port, int remote_port) {
   std::ofstream out(path);
   const std::string u = std::to_string(local_port);
@@ -47,6 +55,10 @@ void write_telemetry_rc(const std::string& path, const std::string& px4_rc, int 
       << "mavlink start -u " << u << " -o " << remote_port << " -r 20000 -m minimal\n"
       << "mavlink stream -u " << u << " -s SYS_STATUS -r 1\n"
       << "mavlink stream -u " << u << " -s GPS_RAW_INT -r 1\n";
+  // the list reads HEARTBEAT, SYS_STATUS, GPS_RAW_INT and STATUSTEXT: the
+  // minimal mode's other streams off (ATTITUDE at 10 Hz, GLOBAL_POSITION_INT
+  // at 5 Hz...), each datagram one more wake-up of hilsim's router thread
+  for (const char* stream : kPx4TelemetryStreamsOff) out << "mavlink stream -u " << u << " -s " << stream << " -r 0\n";
   if (!out.flush()) throw std::runtime_error(path + ": cannot write PX4's MAVLink start file");
 }
 
@@ -85,6 +97,20 @@ Px4Launcher::Px4Launcher(const Scenario& scenario, const Px4LaunchOptions& optio
 
 Px4Launcher::~Px4Launcher() { stop(); }
 
+bool Px4Launcher::started_up() {
+  bool all = true;
+  for (Px4Instance& p : instances_) {
+    if (!p.started_up && p.pid > 0) {
+      std::ifstream in(p.log_path);
+      std::string line;
+      while (!p.started_up && std::getline(in, line))
+        p.started_up = line.find("Startup script returned") != std::string::npos;
+    }
+    all = all && p.started_up;
+  }
+  return all;
+}
+
 void Px4Launcher::start() {
   const fs::path build = fs::absolute(options_.build_dir);
   for (Px4Instance& p : instances_) {
@@ -117,6 +143,36 @@ void Px4Launcher::start() {
     c.cpu = p.cpu;
     p.pid = spawn_child(c);
   }
+}
+
+int Px4Launcher::release_background_threads() {
+  const std::vector<int> cpus = allowed_cpus();
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  for (int c : cpus) CPU_SET(c, &all);
+  int released = 0;
+  for (const Px4Instance& p : instances_) {
+    if (p.cpu < 0 || p.pid <= 0 || cpus.size() < 2) continue;
+    std::error_code ec;
+    for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(p.pid) + "/task", ec)) {
+      // stat: "tid (comm) state ..."; after the comm, field 40 is rt_priority, 41 the policy
+      std::ifstream in(task.path() / "stat");
+      std::string stat;
+      std::getline(in, stat);
+      const std::size_t close = stat.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream fields(stat.substr(close + 2));
+      std::vector<std::string> f{std::istream_iterator<std::string>(fields), {}};
+      if (f.size() < 39) continue;
+      const int rt_priority = std::atoi(f[37].c_str());
+      const int policy = std::atoi(f[38].c_str());
+      const bool chain = (policy == SCHED_FIFO || policy == SCHED_RR) && rt_priority >= kPx4LockstepPriority;
+      if (chain) continue;
+      const pid_t tid = static_cast<pid_t>(std::atoi(task.path().filename().c_str()));
+      if (sched_setaffinity(tid, sizeof all, &all) == 0) ++released;
+    }
+  }
+  return released;
 }
 
 int Px4Launcher::exited() {

@@ -60,6 +60,7 @@ struct Px4Instance {
   std::string rc_dir;  // the PATH entry with hilsim's px4-rc.mavlink; empty: no telemetry instance
   pid_t pid = -1;  // the px4 process while it runs; also its process group (the start script's shell and helpers)
   int cpu = -1;  // the CPU it is pinned to; -1: none
+  bool started_up = false;  // its log said its startup script returned (started_up())
 };
 
 class Px4Launcher {
@@ -76,6 +77,18 @@ class Px4Launcher {
   const std::vector<Px4Instance>& instances() const { return instances_; }
   // instances whose process has exited (checked without waiting)
   int exited();
+  // true once every instance's startup script (rcS) has returned, as its log
+  // says ("Startup script returned ..."); reads the logs of those not there yet
+  bool started_up();
+  // a co-located PX4 (cpu >= 0) is one process pinned to its vehicle's CPU;
+  // once it has started up, the threads outside its lockstep chain (below
+  // SCHED_FIFO kPx4LockstepPriority: MAVLink, logger, navigator, dataman, the
+  // shell) get every CPU back. At the speed PX4 can reach, the chain and
+  // hilsim keep that CPU busy, and the MAVLink threads (FIFO 50) pinned
+  // there got no time at all: no ground-station link at 32x. Returns how
+  // many threads it released.
+  int release_background_threads();
+  static constexpr int kPx4LockstepPriority = 80;
 
  private:
   Px4LaunchOptions options_;

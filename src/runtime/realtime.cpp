@@ -29,6 +29,8 @@ void warn_once(const char* what, int err) {
 
 int priority_of(ThreadRole role) {
   switch (role) {
+    case ThreadRole::kSimColocated:
+      return 99;
     case ThreadRole::kSim:
       return 80;
     case ThreadRole::kInflow:

@@ -16,7 +16,13 @@
 
 namespace hilsim::runtime {
 
-enum class ThreadRole { kSim, kInflow, kSyntheticEnvironment, kGroundStation, kLog };
+// kSimColocated: a sim thread that shares its CPU with its lockstep
+// autopilot's process, at that autopilot's own top priority (PX4's threads
+// run at SCHED_FIFO 99): the autopilot woken by the sensors waits until the
+// exchange is done instead of preempting hilsim inside its send and handing
+// the CPU back before hilsim sleeps -- one address-space switch less per
+// exchange (hilsim ~9 %, PX4 ~6 % less CPU at 1x, docs/performance.md)
+enum class ThreadRole { kSim, kSimColocated, kInflow, kSyntheticEnvironment, kGroundStation, kLog };
 
 struct RealtimeResult {
   bool fifo = false;  // SCHED_FIFO in effect

@@ -32,7 +32,26 @@ double number(const std::string& flag, const std::string& v, double lo, double h
   return d;
 }
 
+// a PX4 whose startup script never says it returned (an old build, a
+// different log text) is not held longer than this
+constexpr double kPx4StartupTimeoutS = 30;
+
 }  // namespace
+
+void StartupSpeedHold::hold(SessionControl& control) {
+  const double speed = control.speed.load();
+  if (speed > 0 && speed <= 1) return;
+  held_.emplace_back(&control, speed);
+  control.speed.store(1.0);
+}
+
+void StartupSpeedHold::release() {
+  for (auto& [control, speed] : held_) {
+    double expected = 1.0;
+    control->speed.compare_exchange_strong(expected, speed);
+  }
+  held_.clear();
+}
 
 std::vector<std::string> colocated_vehicles(const Scenario& scenario, bool px4, bool ardupilot) {
   std::vector<std::string> out;
@@ -195,7 +214,11 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
       if (sig != 0) core.request_stop();
     });
     core.start();
+    StartupSpeedHold startup_hold;
     if (px4) {
+      for (const Px4Instance& p : px4->instances())
+        if (VehicleSession* v = core.session(p.vehicle); v && v->sync() == SyncMode::kLockstep)
+          startup_hold.hold(v->control());
       // the core listens first; PX4 connects to it
       px4->start();
       for (const Px4Instance& p : px4->instances())
@@ -227,7 +250,21 @@ int run_main(int argc, char** argv, const RunHooks& hooks) {
         throw;
       }
     }
-    core.wait();
+    bool px4_up = px4 == nullptr;
+    core.wait([&] {
+      if (px4_up) return;
+      const bool up = px4->started_up();
+      if (!up && core.elapsed_s() < kPx4StartupTimeoutS) return;
+      px4_up = true;
+      px4->release_background_threads();
+      if (!startup_hold.holding()) return;
+      startup_hold.release();
+      std::fprintf(stderr,
+                   up ? "hilsim: PX4 started up: running at the scenario's speed\n"
+                      : "hilsim: PX4's startup script has not returned after %.0f s: running at the "
+                        "scenario's speed anyway\n",
+                   kPx4StartupTimeoutS);
+    });
     if (stop_hooks) stop_hooks();
     if (px4) px4->stop();
     if (ardupilot) ardupilot->stop();

@@ -54,6 +54,23 @@ struct RunHooks {
   std::function<std::function<void()>(FrameworkCore&, const RunCommand&)> started;
 };
 
+// Launched PX4s start up at real time: PX4's startup script waits on
+// simulated time (`mavlink start` gives its new instance 100 ms of it, 3 ms of
+// wall time at 32x), and on a busy 2-core machine PX4 came up without any
+// MAVLink link in about one start in three at 32x. hold() caps a lockstep
+// session that would run faster than real time (or uncapped) at 1x until
+// release(), which gives each its speed back unless something else (the web
+// view) changed it meanwhile.
+class StartupSpeedHold {
+ public:
+  void hold(SessionControl& control);
+  void release();
+  bool holding() const { return !held_.empty(); }
+
+ private:
+  std::vector<std::pair<SessionControl*, double>> held_;
+};
+
 // the vehicles whose autopilot this run launches (px4-sitl with --px4,
 // ardupilot-json with --ardupilot) and that run in lockstep: each shares a
 // CPU with its autopilot (RunOptions::colocate)

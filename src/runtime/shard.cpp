@@ -1,5 +1,7 @@
 #include "runtime/shard.h"
 
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -72,7 +74,13 @@ double Shard::max_lateness_us() const { return static_cast<double>(lateness_max_
 void Shard::run() {
   // a busy-polling shard never sleeps: normal scheduling (realtime.h says why)
   const bool spins = !periodic_ && options_.busy_poll;
-  fifo_.store(configure_current_thread(ThreadRole::kSim, options_.name, options_.realtime, options_.cpu, !spins).fifo);
+  const ThreadRole role = options_.colocated ? ThreadRole::kSimColocated : ThreadRole::kSim;
+  fifo_.store(configure_current_thread(role, options_.name, options_.realtime, options_.cpu, !spins).fifo);
+  // read back before pinned_cpu_, which tests wait for
+  int policy = 0;
+  sched_param sp{};
+  if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO)
+    priority_.store(sp.sched_priority);
   if (const std::vector<int> cpus = allowed_cpus(); cpus.size() == 1) pinned_cpu_.store(cpus[0]);
   if (periodic_) {
     run_periodic();

@@ -37,6 +37,8 @@ struct ShardOptions {
   std::string name = "shard";
   bool realtime = true;
   int cpu = -1;
+  // shares `cpu` with a lockstep autopilot process: runs at ThreadRole::kSimColocated
+  bool colocated = false;
   bool busy_poll = false;  // event shards: spin instead of blocking in epoll
   TimeNs spin_ns = 100 * kNsPerUs;  // periodic shards: spin this long before each deadline
 };
@@ -71,6 +73,8 @@ class Shard {
   // the one CPU the thread may run on, read back from the kernel once it
   // started (ShardOptions::cpu); -1 when it may run on several
   int pinned_cpu() const { return pinned_cpu_.load(); }
+  // the SCHED_FIFO priority its thread runs at (0: normal scheduling or not started)
+  int priority() const { return priority_.load(); }
 
  private:
   void run();
@@ -92,6 +96,7 @@ class Shard {
   std::atomic<std::uint64_t> quiet_sleeps_{0};
   std::atomic<bool> fifo_{false};
   std::atomic<int> pinned_cpu_{-1};
+  std::atomic<int> priority_{0};
 };
 
 }  // namespace hilsim::runtime

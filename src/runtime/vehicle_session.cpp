@@ -477,6 +477,7 @@ void VehicleSession::exchange(double frame_dt_s) {
     finished_.store(true, std::memory_order_release);
     stop_free_running();
     log("reached the scenario duration (%.3f s of sim time)", options_.duration_s);
+    if (options_.on_finished) options_.on_finished();
   }
 }
 

@@ -32,6 +32,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -65,6 +66,9 @@ struct SessionOptions {
   std::size_t truth_rows = 0;  // truth-track capacity at 50 Hz of sim time (0: off)
   std::uint64_t start_unix_us = 0;  // SYSTEM_TIME base
   bool quiet = false;  // no log lines (tests)
+  // called once on the session's thread when it reaches duration_s (the core's
+  // wait() wakes on it instead of polling)
+  std::function<void()> on_finished;
 };
 
 // Counters of one session. The session thread writes them; any thread may

@@ -116,6 +116,7 @@ TEST(FrameworkCore, ColocatedVehiclesRunOnTheCpuTheyReport) {
   RunOptions opts;
   opts.quiet = true;
   opts.colocate = {"v1", "v3"};
+  opts.realtime = true;  // where permitted: the priorities are checked too
   FrameworkCore core(parse_scenario(fleet_yaml(3, 0.5), "test.yaml"), opts);
   EXPECT_EQ(core.vehicle_cpu("v1"), cpus.back());
   EXPECT_EQ(core.vehicle_cpu("v3"), cpus[cpus.size() > 1 ? cpus.size() - 2 : 0]);
@@ -127,6 +128,10 @@ TEST(FrameworkCore, ColocatedVehiclesRunOnTheCpuTheyReport) {
     const std::string& name = shard->sessions()[0]->name();
     if (name != "v2") {
       EXPECT_EQ(shard->pinned_cpu(), core.vehicle_cpu(name)) << name;
+    }
+    // with its autopilot on the same CPU, at the autopilot's top priority (PX4's 99)
+    if (shard->fifo()) {
+      EXPECT_EQ(shard->priority(), name == "v2" ? priority_of(ThreadRole::kSim) : 99) << name;
     }
   }
   core.request_stop();

@@ -47,6 +47,15 @@ class FakePx4Build : public ::testing::Test {
   fs::path root_;
 };
 
+// the Cpus_allowed_list line of a /proc/.../status file
+std::string cpus_allowed(const std::string& status_path) {
+  std::ifstream st(status_path);
+  std::string line;
+  while (std::getline(st, line))
+    if (line.rfind("Cpus_allowed_list", 0) == 0) return line;
+  return "";
+}
+
 Scenario fleet_of(int n, const std::string& model) {
   return parse_scenario("scenario: {name: t}\nvehicles:\n  - {name: uav, model: " + model +
                             ", count: " + std::to_string(n) + ", companion: none, link: {kind: px4-sitl}}\n",
@@ -106,11 +115,56 @@ TEST_F(FakePx4Build, EachPx4RunsOnItsVehiclesCpuAtTheScenariosSpeed) {
   EXPECT_NE(pinned.find("Cpus_allowed_list:\t" + std::to_string(cpus.back()) + "\n"), std::string::npos) << pinned;
   EXPECT_NE(pinned.find("speed 8\n"), std::string::npos) << pinned;
   // the other runs wherever this process may
-  std::ifstream self("/proc/self/status");
-  std::string line, mine;
-  while (std::getline(self, line))
-    if (line.rfind("Cpus_allowed_list", 0) == 0) mine = line;
-  EXPECT_NE(free.find(mine + "\n"), std::string::npos) << free;
+  EXPECT_NE(free.find(cpus_allowed("/proc/self/status") + "\n"), std::string::npos) << free;
+}
+
+// once started, a co-located PX4's threads outside the lockstep chain (here
+// the fake's one thread, normally scheduled) may run on every CPU again
+TEST_F(FakePx4Build, ReleasedBackgroundThreadsRunAnywhere) {
+  const std::vector<int> cpus = allowed_cpus();
+  if (cpus.size() < 2) GTEST_SKIP() << "one CPU: nothing to release";
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  o.cpus = {{"uav1", cpus.back()}};
+  Px4Launcher launcher(fleet_of(2, "iris"), o);
+  launcher.start();
+  const std::string status = "/proc/" + std::to_string(launcher.instances()[0].pid) + "/status";
+  EXPECT_EQ(cpus_allowed(status), "Cpus_allowed_list:\t" + std::to_string(cpus.back()));
+  EXPECT_EQ(launcher.release_background_threads(), 1) << "one thread in the co-located fake, none in the other";
+  EXPECT_EQ(cpus_allowed(status), cpus_allowed("/proc/self/status"));
+  launcher.stop();
+}
+
+// started_up() is what PX4's log says of its startup script: not before the
+// line, for every instance after it
+TEST_F(FakePx4Build, StartedUpOnceEveryPx4sStartupScriptReturned) {
+  const fs::path px4 = root_ / "build" / "bin" / "px4";
+  std::ofstream(px4) << "#!/bin/sh\n"
+                        "echo 'INFO  [init] starting'\n"
+                        "while [ ! -e \"$(dirname \"$0\")/go\" ]; do sleep 0.02; done\n"
+                        "echo 'INFO  [px4] Startup script returned successfully'\n"
+                        "trap 'exit 0' TERM\n"
+                        "while true; do sleep 0.05; done\n";
+  fs::permissions(px4, fs::perms::owner_all);
+  Px4LaunchOptions o;
+  o.build_dir = (root_ / "build").string();
+  o.out_dir = (root_ / "out").string();
+  Px4Launcher launcher(fleet_of(2, "iris"), o);
+  EXPECT_FALSE(launcher.started_up()) << "not started yet";
+  launcher.start();
+  for (int i = 0; i < 100 && read(launcher.instances()[1].log_path).find("starting") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(launcher.started_up()) << "the startup script is still running";
+  std::ofstream(root_ / "build" / "bin" / "go") << "\n";
+  bool up = false;
+  for (int i = 0; i < 150 && !up; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    up = launcher.started_up();
+  }
+  EXPECT_TRUE(up);
+  EXPECT_TRUE(launcher.instances()[0].started_up && launcher.instances()[1].started_up);
+  launcher.stop();
 }
 
 TEST_F(FakePx4Build, IrisNeedsNoParameterFile) {
@@ -151,6 +205,10 @@ TEST_F(FakePx4Build, TheTelemetryInstanceGoesInThroughPx4sOwnMavlinkStartFile) {
     EXPECT_NE(log.find("px4-own-links " + std::to_string(p.instance)), std::string::npos) << log;
     EXPECT_NE(log.find("mavlink start -u " + u + " -o 45123 -r 20000 -m minimal"), std::string::npos) << log;
     EXPECT_NE(log.find("mavlink stream -u " + u + " -s SYS_STATUS -r 1"), std::string::npos) << log;
+    // what the vehicle list does not read is off: PX4 sends it no ATTITUDE at 10 Hz
+    EXPECT_NE(log.find("mavlink stream -u " + u + " -s ATTITUDE -r 0"), std::string::npos) << log;
+    EXPECT_NE(log.find("mavlink stream -u " + u + " -s GLOBAL_POSITION_INT -r 0"), std::string::npos) << log;
+    EXPECT_EQ(log.find("-s HEARTBEAT -r 0"), std::string::npos) << log;
     EXPECT_LT(log.find("px4-own-links"), log.find("mavlink start")) << "PX4's own links come first: " << log;
   }
 }

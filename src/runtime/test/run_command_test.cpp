@@ -23,6 +23,32 @@ TEST(RunCommand, ColocatesTheLaunchedLockstepAutopilotsOnly) {
   EXPECT_TRUE(colocated_vehicles(sc, false, false).empty());
 }
 
+// launched PX4s start up at real time: faster (or uncapped) sessions are
+// held at 1x and get their speed back; one at or under 1x, or one whose speed
+// was changed meanwhile (the web view), keeps its own
+TEST(RunCommand, StartupSpeedHoldCapsFastSessionsAtRealTimeUntilReleased) {
+  SessionControl fast, uncapped, slow, changed;
+  fast.speed.store(32);
+  uncapped.speed.store(0);
+  slow.speed.store(0.5);
+  changed.speed.store(8);
+  StartupSpeedHold hold;
+  EXPECT_FALSE(hold.holding());
+  for (SessionControl* c : {&fast, &uncapped, &slow, &changed}) hold.hold(*c);
+  EXPECT_TRUE(hold.holding());
+  EXPECT_EQ(fast.speed.load(), 1.0);
+  EXPECT_EQ(uncapped.speed.load(), 1.0);
+  EXPECT_EQ(slow.speed.load(), 0.5);
+  EXPECT_EQ(changed.speed.load(), 1.0);
+  changed.speed.store(4);  // a viewer set it during the start-up
+  hold.release();
+  EXPECT_FALSE(hold.holding());
+  EXPECT_EQ(fast.speed.load(), 32.0);
+  EXPECT_EQ(uncapped.speed.load(), 0.0);
+  EXPECT_EQ(slow.speed.load(), 0.5);
+  EXPECT_EQ(changed.speed.load(), 4.0);
+}
+
 TEST(RunCommand, NoColocateTurnsItOff) {
   EXPECT_TRUE(parse_run_args({"s.yaml", "--px4", "/b"}).colocate);
   EXPECT_FALSE(parse_run_args({"s.yaml", "--px4", "/b", "--no-colocate"}).colocate);
