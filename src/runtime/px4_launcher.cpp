@@ -14,7 +14,6 @@
 #include "common/config.h"
 #include "common/data_dirs.h"
 #include "runtime/child_process.h"
-#include "runtime/realtime.h"
 
 namespace hilsim::runtime {
 
@@ -146,13 +145,12 @@ void Px4Launcher::start() {
 }
 
 int Px4Launcher::release_background_threads() {
-  const std::vector<int> cpus = allowed_cpus();
+  // every CPU this process may use (hilsim's own affinity)
   cpu_set_t all;
-  CPU_ZERO(&all);
-  for (int c : cpus) CPU_SET(c, &all);
+  if (sched_getaffinity(0, sizeof all, &all) != 0 || CPU_COUNT(&all) < 2) return 0;
   int released = 0;
   for (const Px4Instance& p : instances_) {
-    if (p.cpu < 0 || p.pid <= 0 || cpus.size() < 2) continue;
+    if (p.cpu < 0 || p.pid <= 0) continue;
     std::error_code ec;
     for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(p.pid) + "/task", ec)) {
       // stat: "tid (comm) state ..."; after the comm, field 40 is rt_priority, 41 the policy

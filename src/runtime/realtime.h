@@ -21,7 +21,7 @@ namespace hilsim::runtime {
 // run at SCHED_FIFO 99): the autopilot woken by the sensors waits until the
 // exchange is done instead of preempting hilsim inside its send and handing
 // the CPU back before hilsim sleeps -- one address-space switch less per
-// exchange (hilsim ~9 %, PX4 ~6 % less CPU at 1x, docs/performance.md)
+// exchange (measured within this VM's noise, docs/performance.md)
 enum class ThreadRole { kSim, kSimColocated, kInflow, kSyntheticEnvironment, kGroundStation, kLog };
 
 struct RealtimeResult {

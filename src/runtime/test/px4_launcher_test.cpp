@@ -38,6 +38,18 @@ class FakePx4Build : public ::testing::Test {
     fs::permissions(px4, fs::perms::owner_all);
   }
   void TearDown() override { fs::remove_all(root_); }
+  // replace bin/px4 with another script
+  void fake_px4(const std::string& script) {
+    const fs::path px4 = root_ / "build" / "bin" / "px4";
+    std::ofstream(px4) << script;
+    fs::permissions(px4, fs::perms::owner_all);
+  }
+  Px4LaunchOptions options() const {
+    Px4LaunchOptions o;
+    o.build_dir = (root_ / "build").string();
+    o.out_dir = (root_ / "out").string();
+    return o;
+  }
   static std::string read(const fs::path& p) {
     std::ifstream in(p);
     std::stringstream s;
@@ -123,12 +135,14 @@ TEST_F(FakePx4Build, EachPx4RunsOnItsVehiclesCpuAtTheScenariosSpeed) {
 TEST_F(FakePx4Build, ReleasedBackgroundThreadsRunAnywhere) {
   const std::vector<int> cpus = allowed_cpus();
   if (cpus.size() < 2) GTEST_SKIP() << "one CPU: nothing to release";
-  Px4LaunchOptions o;
-  o.build_dir = (root_ / "build").string();
-  o.out_dir = (root_ / "out").string();
+  Px4LaunchOptions o = options();
   o.cpus = {{"uav1", cpus.back()}};
   Px4Launcher launcher(fleet_of(2, "iris"), o);
   launcher.start();
+  // the fake is running (pinned before its exec) once it has printed its CPUs
+  for (const Px4Instance& p : launcher.instances())
+    for (int i = 0; i < 100 && read(p.log_path).find("Cpus_allowed_list") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const std::string status = "/proc/" + std::to_string(launcher.instances()[0].pid) + "/status";
   EXPECT_EQ(cpus_allowed(status), "Cpus_allowed_list:\t" + std::to_string(cpus.back()));
   EXPECT_EQ(launcher.release_background_threads(), 1) << "one thread in the co-located fake, none in the other";
@@ -139,18 +153,14 @@ TEST_F(FakePx4Build, ReleasedBackgroundThreadsRunAnywhere) {
 // started_up() is what PX4's log says of its startup script: not before the
 // line, for every instance after it
 TEST_F(FakePx4Build, StartedUpOnceEveryPx4sStartupScriptReturned) {
-  const fs::path px4 = root_ / "build" / "bin" / "px4";
-  std::ofstream(px4) << "#!/bin/sh\n"
-                        "echo 'INFO  [init] starting'\n"
-                        "while [ ! -e \"$(dirname \"$0\")/go\" ]; do sleep 0.02; done\n"
-                        "echo 'INFO  [px4] Startup script returned successfully'\n"
-                        "trap 'exit 0' TERM\n"
-                        "while true; do sleep 0.05; done\n";
-  fs::permissions(px4, fs::perms::owner_all);
-  Px4LaunchOptions o;
-  o.build_dir = (root_ / "build").string();
-  o.out_dir = (root_ / "out").string();
-  Px4Launcher launcher(fleet_of(2, "iris"), o);
+  fake_px4(
+      "#!/bin/sh\n"
+      "echo 'INFO  [init] starting'\n"
+      "while [ ! -e \"$(dirname \"$0\")/go\" ]; do sleep 0.02; done\n"
+      "echo 'INFO  [px4] Startup script returned successfully'\n"
+      "trap 'exit 0' TERM\n"
+      "while true; do sleep 0.05; done\n");
+  Px4Launcher launcher(fleet_of(2, "iris"), options());
   EXPECT_FALSE(launcher.started_up()) << "not started yet";
   launcher.start();
   for (int i = 0; i < 100 && read(launcher.instances()[1].log_path).find("starting") == std::string::npos; ++i)
@@ -180,18 +190,15 @@ TEST_F(FakePx4Build, IrisNeedsNoParameterFile) {
 TEST_F(FakePx4Build, TheTelemetryInstanceGoesInThroughPx4sOwnMavlinkStartFile) {
   fs::create_directories(root_ / "build" / "etc" / "init.d-posix");
   std::ofstream(root_ / "build" / "etc" / "init.d-posix" / "px4-rc.mavlink") << "echo px4-own-links $px4_instance\n";
-  const fs::path px4 = root_ / "build" / "bin" / "px4";
-  std::ofstream(px4) << "#!/bin/sh\n"
-                        "px4_instance=$3\n"
-                        "mavlink() { echo \"mavlink $*\"; }\n"
-                        ". px4-rc.mavlink\n"
-                        "echo rc-done\n"
-                        "trap 'exit 0' TERM\n"
-                        "while true; do sleep 0.05; done\n";
-  fs::permissions(px4, fs::perms::owner_all);
-  Px4LaunchOptions o;
-  o.build_dir = (root_ / "build").string();
-  o.out_dir = (root_ / "out").string();
+  fake_px4(
+      "#!/bin/sh\n"
+      "px4_instance=$3\n"
+      "mavlink() { echo \"mavlink $*\"; }\n"
+      ". px4-rc.mavlink\n"
+      "echo rc-done\n"
+      "trap 'exit 0' TERM\n"
+      "while true; do sleep 0.05; done\n");
+  Px4LaunchOptions o = options();
   o.telemetry_port = 45123;
   Px4Launcher launcher(fleet_of(2, "iris"), o);
   launcher.start();
